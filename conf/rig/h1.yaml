@@ -1,0 +1,9 @@
+# Design H1 of Table 3.2 (seed §3.2): D0 with platform.height = 0.0125 m (−/+50 %); everything else inherits d0.yaml.
+defaults:
+  - rig_schema
+  - d0
+  - _self_
+
+name: h1
+platform:
+  height: 0.0125

@@ -1,0 +1,147 @@
+"""What a stage writes: the StageContext handed to each stage, and the run record ``run.json``."""
+from __future__ import annotations
+
+import json
+import logging
+import subprocess
+from dataclasses import dataclass, field
+from importlib import metadata
+from pathlib import Path
+from typing import Any, Iterable, Iterator, TypeVar
+
+import numpy as np
+import pandas as pd
+from omegaconf import DictConfig, OmegaConf
+
+from pipeline.errors import DataError, StageError
+from pipeline.mcap_log import McapLog
+
+log = logging.getLogger(__name__)
+T = TypeVar("T")
+ROOT = Path(__file__).resolve().parent.parent
+PACKAGES = ("hydra-core", "omegaconf", "casadi", "pin", "filterpy", "opencv-python-headless", "trimesh",
+            "python-fcl", "mcap", "pandas", "pyarrow", "numpy", "scipy", "matplotlib")
+
+
+def dump_json(obj: Any, path: Path) -> None:
+    """Write strict JSON (NaN/inf refused: a StageError naming the file)."""
+    try:
+        text = json.dumps(obj, indent=2, allow_nan=False, default=_plain)
+    except ValueError as exc:
+        raise StageError(f"{path.name}: NaN or inf in the values to write ({exc})") from None
+    path.write_text(text + "\n")
+
+
+def _plain(obj: Any) -> Any:
+    if isinstance(obj, np.generic):
+        return obj.item()
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    if isinstance(obj, Path):
+        return str(obj)
+    raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
+
+
+def load_json(path: Path) -> Any:
+    try:
+        return json.loads(Path(path).read_text())
+    except FileNotFoundError:
+        raise DataError(f"{path}: missing") from None
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise DataError(f"{path}: not valid JSON ({exc})") from None
+
+
+@dataclass
+class StageContext:
+    """Everything a stage may touch: its config, its upstream artifacts, and its output directory."""
+
+    name: str
+    cfg: DictConfig
+    out: Path
+    inputs: dict[str, Path]
+    figures: list[dict[str, str]] = field(default_factory=list)
+
+    # --- upstream artifacts
+    def input(self, stage: str) -> Path:
+        if stage not in self.inputs:
+            raise StageError(f"stage {self.name!r} reads {stage!r} but does not declare it in needs=")
+        return self.inputs[stage]
+
+    def metrics(self, stage: str) -> dict[str, Any]:
+        return load_json(self.input(stage) / "metrics.json")
+
+    def read_table(self, stage: str, table: str) -> pd.DataFrame:
+        path = self.input(stage) / f"{table}.parquet"
+        try:
+            return pd.read_parquet(path)
+        except FileNotFoundError:
+            raise DataError(f"{path}: missing") from None
+        except Exception as exc:  # pyarrow raises several types for a corrupt file
+            raise DataError(f"{path}: not a readable Parquet file ({type(exc).__name__}: {exc})") from None
+
+    # --- own artifacts
+    def table(self, name: str, df: pd.DataFrame) -> Path:
+        path = self.out / f"{name}.parquet"
+        df.to_parquet(path, index=False)
+        return path
+
+    def csv(self, name: str, df: pd.DataFrame) -> Path:
+        path = self.out / f"{name}.csv"
+        df.to_csv(path, index=False)
+        return path
+
+    def json(self, name: str, obj: Any) -> Path:
+        path = self.out / f"{name}.json"
+        dump_json(obj, path)
+        return path
+
+    def figure(self, name: str, fig: Any, caption: str) -> Path:
+        """Save a matplotlib figure as PNG with its caption (shown by the report) and close it."""
+        import matplotlib.pyplot as plt
+
+        path = self.out / f"{name}.png"
+        fig.savefig(path, dpi=110, bbox_inches="tight")
+        plt.close(fig)
+        self.figures.append({"file": path.name, "caption": caption})
+        return path
+
+    def mcap(self) -> McapLog:
+        """The stage's MCAP file ``<stage>.mcap``, with the resolved config as metadata."""
+        config = OmegaConf.to_yaml(self.cfg, resolve=True)
+        return McapLog(self.out / f"{self.name}.mcap", metadata={"config": {"yaml": config}})
+
+    # --- helpers
+    def rng(self, seed: int, *stream: int) -> np.random.Generator:
+        """A generator seeded from a config seed (and optional sub-stream numbers)."""
+        return np.random.default_rng([int(seed), *map(int, stream)])
+
+    def progress(self, items: Iterable[T], desc: str, total: int | None = None) -> Iterator[T]:
+        """Yield ``items``, logging ``desc`` progress about every 10 %."""
+        if total is None:
+            total = len(items) if hasattr(items, "__len__") else None  # type: ignore[arg-type]
+        step = max(1, (total or 10) // 10)
+        for i, item in enumerate(items, 1):
+            yield item
+            if total and (i % step == 0 or i == total):
+                log.info("[%s] %s: %d/%d (%d %%)", self.name, desc, i, total, round(100 * i / total))
+
+
+def code_version() -> dict[str, Any]:
+    """Git commit of the project and whether the work tree had uncommitted changes."""
+    def git(*args: str) -> str:
+        return subprocess.run(["git", *args], cwd=ROOT, capture_output=True, text=True, check=True).stdout.strip()
+
+    try:
+        return {"commit": git("rev-parse", "HEAD"), "dirty": bool(git("status", "--porcelain", "--untracked-files=no"))}
+    except (OSError, subprocess.CalledProcessError):
+        return {"commit": "unknown", "dirty": None}
+
+
+def package_versions() -> dict[str, str]:
+    versions = {}
+    for name in PACKAGES:
+        try:
+            versions[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            versions[name] = "not installed"
+    return versions

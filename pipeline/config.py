@@ -1,0 +1,49 @@
+"""Config registration (structured configs in Hydra's ConfigStore) and semantic validation."""
+from __future__ import annotations
+
+import math
+
+from hydra.core.config_store import ConfigStore
+from omegaconf import DictConfig, ListConfig
+
+from pipeline import schemas
+from pipeline.errors import ConfigError, require
+
+
+def register() -> None:
+    """Store each group's dataclass as ``<group>/<group>_schema`` for the group files' defaults lists."""
+    store = ConfigStore.instance()
+    for module in schemas.modules():
+        store.store(group=module.GROUP, name=f"{module.GROUP}_schema", node=module.Schema)
+
+
+def _strings(cfg: DictConfig, key: str) -> list[str]:
+    value = cfg.get(key)
+    require(isinstance(value, ListConfig) and all(isinstance(v, str) for v in value), key,
+            f"must be a list of stage names, e.g. {key}=[calibration,workspace], got {value!r}")
+    return list(value)
+
+
+def validate(cfg: DictConfig) -> None:
+    """Check the top-level keys, then every group present in ``cfg`` with its own ``validate``."""
+    _strings(cfg, "stages")
+    _strings(cfg, "rerun")
+    require(isinstance(cfg.get("seed"), int) and not isinstance(cfg.get("seed"), bool), "seed",
+            f"must be an integer, got {cfg.get('seed')!r}")
+    require(isinstance(cfg.get("cache", {}).get("dir"), str) and cfg.cache.dir != "", "cache.dir",
+            "must be a directory path")
+    for module in schemas.modules():
+        if module.GROUP in cfg:
+            module.validate(cfg[module.GROUP])
+
+
+def no_nan(value: object, where: str) -> None:
+    """Raise ConfigError if a NaN/inf hides anywhere in a plain config container."""
+    if isinstance(value, float) and not math.isfinite(value):
+        raise ConfigError(f"{where}: must be finite, got {value!r}")
+    if isinstance(value, dict):
+        for k, v in value.items():
+            no_nan(v, f"{where}.{k}")
+    elif isinstance(value, list):
+        for i, v in enumerate(value):
+            no_nan(v, f"{where}[{i}]")

@@ -1,0 +1,91 @@
+"""Registry order, cache keys, atomic entries and digests, on stand-in stages."""
+import json
+from pathlib import Path
+
+import pytest
+from omegaconf import OmegaConf
+
+from pipeline.errors import ConfigError
+from pipeline.runner import Stage, cache_key, code_digest, entry_problem, materialise, plan
+
+
+def make(name, needs=(), last=False, run=None):
+    return Stage(name, reads=("g",), needs=needs, run=run or (lambda ctx: {"x": 1}), module="stages.calibration",
+                 last=last)
+
+
+KNOWN = {s.name: s for s in [make("a"), make("b", ("a",)), make("c", ("b",)), make("d"), make("z", last=True)]}
+
+
+def test_plan_pulls_upstream_in_order_and_report_last():
+    assert [s.name for s in plan(["c"], KNOWN)] == ["a", "b", "c", "z"]
+    assert [s.name for s in plan([], KNOWN)] == ["a", "b", "c", "d", "z"]
+
+
+def test_unknown_stage_lists_known_ones():
+    with pytest.raises(ConfigError, match=r"^stages: unknown stage 'nope'; known stages: a, b, c, d, z"):
+        plan(["nope"], KNOWN)
+
+
+def test_key_depends_on_config_upstream_and_seed():
+    cfg = OmegaConf.create({"seed": 0, "g": {"v": 1}, "other": {"w": 1}})
+    st = KNOWN["a"]
+    k0 = cache_key(st, cfg, {})
+    assert cache_key(st, OmegaConf.merge(cfg, {"other": {"w": 2}}), {}) == k0  # not read by the stage
+    assert cache_key(st, OmegaConf.merge(cfg, {"g": {"v": 2}}), {}) != k0
+    assert cache_key(st, OmegaConf.merge(cfg, {"seed": 1}), {}) != k0
+    assert cache_key(st, cfg, {"up": "x"}) != k0
+
+
+def test_code_digest_follows_project_imports():
+    # stages.calibration imports pipeline.sensing.loadcell: its source is part of the digest
+    assert code_digest("stages.calibration") != code_digest("pipeline.sensing.loadcell")
+    assert code_digest("stages.calibration") == code_digest("stages.calibration")
+
+
+def _stage(tmp_path, fn):
+    return Stage("s", ("g",), (), fn, "stages.calibration")
+
+
+def test_entry_is_sealed_reused_and_tamper_detected(tmp_path, caplog):
+    calls = []
+
+    def fn(ctx):
+        calls.append(1)
+        (ctx.out / "data.txt").write_text("hello")
+        return {"n": 1}
+
+    cfg = OmegaConf.create({"seed": 0, "g": {}})
+    st = _stage(tmp_path, fn)
+    entry, hit = materialise(st, cfg, {}, tmp_path, "k1", force=False)
+    assert not hit and entry_problem(entry) is None
+    assert json.loads((entry / "metrics.json").read_text()) == {"n": 1}
+    assert materialise(st, cfg, {}, tmp_path, "k1", force=False)[1] is True
+    (entry / "data.txt").write_text("tampered")
+    assert "digest" in entry_problem(entry)
+    entry, hit = materialise(st, cfg, {}, tmp_path, "k1", force=False)
+    assert not hit and (entry / "data.txt").read_text() == "hello" and len(calls) == 2
+    assert "discarded" in caplog.text
+    (entry / "data.txt").unlink()
+    assert "missing file data.txt" == entry_problem(entry)
+    assert materialise(st, cfg, {}, tmp_path, "k1", force=True)[1] is False
+
+
+def test_failed_stage_leaves_no_entry(tmp_path):
+    def fn(ctx):
+        (ctx.out / "half.txt").write_text("partial")
+        raise RuntimeError("boom")
+
+    cfg = OmegaConf.create({"seed": 0, "g": {}})
+    with pytest.raises(RuntimeError):
+        materialise(_stage(tmp_path, fn), cfg, {}, tmp_path, "k2", force=False)
+    assert [p.name for p in (tmp_path / "s").iterdir() if not p.name.endswith(".lock")] == []
+
+
+def test_nan_metrics_are_refused(tmp_path):
+    from pipeline.errors import StageError
+
+    cfg = OmegaConf.create({"seed": 0, "g": {}})
+    with pytest.raises(StageError, match="NaN"):
+        materialise(_stage(tmp_path, lambda ctx: {"v": float("nan")}), cfg, {}, tmp_path, "k3", force=False)
+    assert not (tmp_path / "s" / "k3").exists()
