@@ -16,7 +16,7 @@ from omegaconf import DictConfig, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
 from pipeline import config
-from pipeline.artifacts import ROOT, code_version, dump_json, package_versions
+from pipeline.artifacts import ROOT, code_version, package_versions
 from pipeline.errors import PipelineError
 from pipeline.runner import run_stages
 
@@ -29,8 +29,10 @@ def app(cfg: DictConfig) -> None:
     multirun = HydraConfig.get().mode == RunMode.MULTIRUN
     try:
         config.validate(cfg)
-        started = time.time()
-        records = run_stages(cfg, run_dir)
+        record = {"code": code_version(), "packages": package_versions(), "python": sys.version.split()[0],
+                  "started": time.strftime("%Y-%m-%dT%H:%M:%S"), "run_dir": str(run_dir),
+                  "overrides": list(HydraConfig.get().overrides.task)}
+        run_stages(cfg, run_dir, record)
     except PipelineError as exc:
         if not multirun:
             raise
@@ -38,9 +40,6 @@ def app(cfg: DictConfig) -> None:
         (run_dir / "error.txt").write_text(f"{exc}\n")
         log.error("job failed: %s", exc)
         return
-    dump_json({"code": code_version(), "packages": package_versions(), "python": sys.version.split()[0],
-               "started": time.strftime("%Y-%m-%dT%H:%M:%S", time.localtime(started)),
-               "overrides": list(HydraConfig.get().overrides.task), "stages": records}, run_dir / "run.json")
     log.info("run directory: %s", run_dir)
     report = run_dir / "report" / "index.html"
     if report.exists():

@@ -214,8 +214,12 @@ def materialise(st: Stage, cfg: DictConfig, inputs: dict[str, Path], cache: Path
     return entry, False
 
 
-def run_stages(cfg: DictConfig, run_dir: Path) -> list[dict[str, Any]]:
-    """Run the planned stages for ``cfg``, copy each result into ``run_dir/<stage>``; return the records."""
+def run_stages(cfg: DictConfig, run_dir: Path, record: dict[str, Any]) -> list[dict[str, Any]]:
+    """Run the planned stages for ``cfg``, copy each result into ``run_dir/<stage>``; return the records.
+
+    ``run_dir/run.json`` is ``record`` plus the per-stage records, rewritten after every stage, so a
+    ``last`` stage (the report) sees the status and timing of all before it.
+    """
     known = registry()
     order = plan(list(cfg.stages), known)
     for name in cfg.rerun:
@@ -232,6 +236,8 @@ def run_stages(cfg: DictConfig, run_dir: Path) -> list[dict[str, Any]]:
         keys[st.name] = key = cache_key(st, cfg, upstream)
         log.info("[%d/%d] %s: %s", i, len(order), st.name, "starting" if not st.cached else f"key {key}")
         target = run_dir / st.name
+        if st.last:
+            dump_json({**record, "stages": records}, run_dir / "run.json")
         try:
             if st.cached:
                 entry, hit = materialise(st, cfg, {n: inputs[n] for n in st.needs}, cache, key,
@@ -250,4 +256,5 @@ def run_stages(cfg: DictConfig, run_dir: Path) -> list[dict[str, Any]]:
         seconds = time.perf_counter() - start
         log.info("[%d/%d] %s: %s in %.2f s", i, len(order), st.name, "cached" if hit else "computed", seconds)
         records.append({"stage": st.name, "key": key, "cached": hit, "seconds": round(seconds, 3)})
+        dump_json({**record, "stages": records}, run_dir / "run.json")
     return records

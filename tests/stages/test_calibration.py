@@ -1,0 +1,84 @@
+"""The calibration stage through the real CLI: artifacts, cache reuse, and one-line errors."""
+import json
+
+import pytest
+
+from tests.helpers import metrics, read_mcap, run_pipeline
+
+
+@pytest.fixture(scope="module")
+def first_run(tmp_path_factory):
+    base = tmp_path_factory.mktemp("calib")
+    proc = run_pipeline("stages=[calibration]", cache_dir=base / "cache", run_dir=base / "run1", check=True)
+    return base, proc
+
+
+def test_metrics_and_outliers(first_run):
+    base, _ = first_run
+    m = metrics(base / "run1", "calibration")
+    assert [s["id"] for s in m["sensors"]] == list(range(1, 9))
+    s4 = m["sensors"][3]
+    assert s4["outliers_g"] == [1000.0]
+    assert s4["robust"]["rmse_g"] < s4["rmse_g"] / 3
+    s1 = m["sensors"][0]
+    assert s1["a"] == pytest.approx(-146.69, abs=0.01) and s1["rmse_g"] < 5
+
+
+def test_run_directory_contents(first_run):
+    base, _ = first_run
+    run = base / "run1"
+    record = json.loads((run / "run.json").read_text())
+    assert record["code"]["commit"] and "numpy" in record["packages"]
+    assert {s["stage"] for s in record["stages"]} >= {"calibration"}
+    assert (run / ".hydra" / "config.yaml").exists()
+    for name in ("metrics.json", "fig_4_10.png", "calibration_points.csv", "calibration.mcap"):
+        assert (run / "calibration" / name).exists(), name
+    msgs = read_mcap(run / "calibration" / "calibration.mcap")
+    assert len(msgs) == 8 and msgs[0][2]["id"] == 1
+
+
+def test_second_run_is_cached_and_rerun_recomputes(first_run):
+    base, _ = first_run
+    again = run_pipeline("stages=[calibration]", cache_dir=base / "cache", run_dir=base / "run2", check=True)
+    assert "calibration: cached" in again.stdout
+    forced = run_pipeline("stages=[calibration]", "rerun=[calibration]", cache_dir=base / "cache",
+                          run_dir=base / "run3", check=True)
+    assert "calibration: computed" in forced.stdout
+    changed = run_pipeline("stages=[calibration]", "calibration.outlier_z=5", cache_dir=base / "cache",
+                           run_dir=base / "run4", check=True)
+    assert "calibration: computed" in changed.stdout
+
+
+def one_error_line(proc):
+    assert proc.returncode != 0
+    lines = [line for line in proc.stderr.splitlines() if line.strip()]
+    assert len(lines) == 1, proc.stderr
+    assert "Traceback" not in proc.stderr
+    return lines[0]
+
+
+@pytest.mark.parametrize("override, expected", [
+    ("stages=[calibration,nope]", "stages: unknown stage 'nope'; known stages:"),
+    ("rerun=[nope]", "rerun: unknown stage 'nope'"),
+    ("calibration.outlier_z=-1", "calibration.outlier_z: must be > 0"),
+    ("calibration.outlier_z=abc", "calibration.outlier_z"),
+    ("rig=d9", "rig/d9"),
+    ("calibration.data=data/missing.csv", "data/missing.csv: missing"),
+])
+def test_bad_input_is_one_line(tmp_path, override, expected):
+    proc = run_pipeline("stages=[calibration]", override, cache_dir=tmp_path / "cache")
+    assert expected in one_error_line(proc)
+
+
+@pytest.mark.parametrize("content, expected", [
+    ("sensor,0,20\n1,5,x\n", "sensor 1, 20 g: missing or non-numeric"),
+    ("sensor,zero,20\n1,5,6\n", "weight column headers must be numbers"),
+    ("a,b\n1,2\n", "expected a 'sensor' column"),
+    ('sensor,0,20\n1,"5,6\n', "not a readable CSV"),
+])
+def test_malformed_csv_is_one_line(tmp_path, content, expected):
+    bad = tmp_path / "bad.csv"
+    bad.write_text(content)
+    proc = run_pipeline("stages=[calibration]", f"calibration.data={bad}", cache_dir=tmp_path / "cache")
+    line = one_error_line(proc)
+    assert str(bad) in line and expected in line
