@@ -28,3 +28,6 @@ hydra:
   job:
     name: pipeline
     chdir: false
+  callbacks:
+    sweep_report:  # after a multirun: <sweep dir>/report/index.html, one table across the jobs
+      _target_: pipeline.report.callback.SweepReport

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import hydra
 from hydra.core.hydra_config import HydraConfig
+from hydra.core.override_parser.types import Override
 from hydra.errors import HydraException
 from hydra.types import RunMode
 from omegaconf import DictConfig, OmegaConf
@@ -23,6 +24,11 @@ from pipeline.runner import run_stages
 log = logging.getLogger("pipeline")
 
 
+_FAILED: list[str] = []
+"""The one-line message of a failed single run, printed by ``main`` (raising it out of the task function
+would make Hydra print a second line, "Error executing job with overrides: ...")."""
+
+
 @hydra.main(config_path=str(ROOT / "conf"), config_name="config", version_base="1.3")
 def app(cfg: DictConfig) -> None:
     run_dir = Path(HydraConfig.get().runtime.output_dir)
@@ -33,17 +39,35 @@ def app(cfg: DictConfig) -> None:
                   "started": time.strftime("%Y-%m-%dT%H:%M:%S"), "run_dir": str(run_dir),
                   "overrides": list(HydraConfig.get().overrides.task)}
         run_stages(cfg, run_dir, record)
-    except PipelineError as exc:
+    except (PipelineError, OmegaConfBaseException, OSError) as exc:
+        message = user_error(exc) or str(exc)
         if not multirun:
-            raise
+            _FAILED.append(message)
+            return
         # A failed job must not lose the others: record it for the sweep report, then go on.
-        (run_dir / "error.txt").write_text(f"{exc}\n")
-        log.error("job failed: %s", exc)
+        (run_dir / "error.txt").write_text(f"{message}\n")
+        log.error("job failed: %s", message)
         return
     log.info("run directory: %s", run_dir)
     report = run_dir / "report" / "index.html"
     if report.exists():
         log.info("report: %s", report.resolve())
+
+
+def user_error(exc: BaseException) -> str | None:
+    """The one-line report of an error the user can fix (config, data, numerics, file system); None for a bug."""
+    if isinstance(exc, PipelineError):
+        text = str(exc)
+    elif isinstance(exc, (HydraException, OmegaConfBaseException)):  # before OSError: MissingConfigException is one
+        text = one_line(exc)
+    elif isinstance(exc, OSError):
+        text = f"{exc.filename or 'output'}: cannot write ({exc.strerror or exc}); check free space and permissions"
+    elif isinstance(exc, AssertionError) and (override := _failed_override(exc)) is not None:
+        text = (f"{override.key_or_group}: cannot be set, a node above it is null; set that whole node instead "
+                f"(override {override.input_line!r})")
+    else:
+        return None
+    return re.sub(r"\s*\n\s*", " ", text.strip())
 
 
 def one_line(exc: BaseException) -> str:
@@ -62,20 +86,37 @@ def one_line(exc: BaseException) -> str:
     return text.replace("Available options in", "; available options in")
 
 
+def _failed_override(exc: BaseException) -> Override | None:
+    """The command-line override Hydra was applying when ``exc`` was raised, if any.
+
+    OmegaConf asserts (instead of raising a config error) when an override sets a key below a null node,
+    e.g. ``trajectory.ship.target_range.roll_deg=5`` while ``target_range`` is null.
+    """
+    tb = exc.__traceback__
+    while tb is not None:
+        if tb.tb_frame.f_code.co_name == "_apply_overrides_to_config":
+            override = tb.tb_frame.f_locals.get("override")
+            return override if isinstance(override, Override) else None
+        tb = tb.tb_next
+    return None
+
+
 def main() -> None:
     os.environ["HYDRA_FULL_ERROR"] = "1"  # let errors reach us, so each is reported as one line
     config.register()
     try:
         app()
-    except PipelineError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        sys.exit(2)
-    except (HydraException, OmegaConfBaseException) as exc:
-        print(f"error: {one_line(exc)}", file=sys.stderr)
-        sys.exit(2)
     except KeyboardInterrupt:
         print("error: interrupted; completed stages stay cached, rerun to continue", file=sys.stderr)
         sys.exit(130)
+    except Exception as exc:  # noqa: BLE001 - user errors become one line, anything else is re-raised
+        message = user_error(exc)  # e.g. OSError: Hydra could not create the run directory (read-only, full)
+        if message is None:
+            raise
+        _FAILED.append(message)
+    if _FAILED:
+        print(f"error: {_FAILED[0]}", file=sys.stderr)
+        sys.exit(2)
 
 
 if __name__ == "__main__":

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import json
 import logging
+import math
 import subprocess
 from dataclasses import dataclass, field
 from importlib import metadata
@@ -13,7 +14,7 @@ import numpy as np
 import pandas as pd
 from omegaconf import DictConfig, OmegaConf
 
-from pipeline.errors import DataError, StageError
+from pipeline.errors import DataError, StageError, require_finite
 from pipeline.mcap_log import McapLog
 
 log = logging.getLogger(__name__)
@@ -23,13 +24,33 @@ PACKAGES = ("hydra-core", "omegaconf", "casadi", "pin", "filterpy", "opencv-pyth
             "python-fcl", "mcap", "pandas", "pyarrow", "numpy", "scipy", "matplotlib")
 
 
-def dump_json(obj: Any, path: Path) -> None:
-    """Write strict JSON (NaN/inf refused: a StageError naming the file)."""
+def dump_json(obj: Any, path: Path, label: str | None = None) -> None:
+    """Write strict JSON (NaN/inf refused: a StageError naming the file, or ``label``, and the key path)."""
     try:
         text = json.dumps(obj, indent=2, allow_nan=False, default=_plain)
     except ValueError as exc:
-        raise StageError(f"{path.name}: NaN or inf in the values to write ({exc})") from None
+        where, value = nonfinite(obj) or ("a value", str(exc))
+        raise StageError(f"{label or path.name}: {where} is {value}; NaN/inf cannot be stored in strict JSON — "
+                         "find where this result stopped being finite") from None
     path.write_text(text + "\n")
+
+
+def nonfinite(obj: Any, where: str = "") -> tuple[str, float] | None:
+    """The key path (``a.b[2].c``) and value of the first NaN/inf in a JSON-like object, or None."""
+    if isinstance(obj, (float, np.floating)):
+        return None if math.isfinite(obj) else (where or "the value", float(obj))
+    if isinstance(obj, np.ndarray):
+        obj = obj.tolist()
+    if isinstance(obj, dict):
+        items: Iterable[tuple[str, Any]] = ((f"{where}.{k}" if where else str(k), v) for k, v in obj.items())
+    elif isinstance(obj, (list, tuple)):
+        items = ((f"{where}[{i}]", v) for i, v in enumerate(obj))
+    else:
+        return None
+    for key, value in items:
+        if (found := nonfinite(value, key)) is not None:
+            return found
+    return None
 
 
 def _plain(obj: Any) -> Any:
@@ -70,6 +91,10 @@ class StageContext:
     def metrics(self, stage: str) -> dict[str, Any]:
         return load_json(self.input(stage) / "metrics.json")
 
+    def read_mcap(self, stage: str, name: str | None = None) -> list[tuple[str, float, dict[str, Any]]]:
+        """Every message of an upstream ``<name or stage>.mcap`` as (topic, log time s, decoded JSON)."""
+        return read_mcap(self.input(stage) / f"{name or stage}.mcap")
+
     def read_table(self, stage: str, table: str) -> pd.DataFrame:
         path = self.input(stage) / f"{table}.parquet"
         try:
@@ -80,15 +105,35 @@ class StageContext:
             raise DataError(f"{path}: not a readable Parquet file ({type(exc).__name__}: {exc})") from None
 
     # --- own artifacts
-    def table(self, name: str, df: pd.DataFrame) -> Path:
+    def table(self, name: str, df: pd.DataFrame, missing: Iterable[str] = ()) -> Path:
+        """Write ``<name>.parquet``. A time series (a ``t`` column) must be finite, see :meth:`check_state`."""
+        self.check_state(f"{name}.parquet", df, missing)
         path = self.out / f"{name}.parquet"
         df.to_parquet(path, index=False)
         return path
 
-    def csv(self, name: str, df: pd.DataFrame) -> Path:
+    def csv(self, name: str, df: pd.DataFrame, missing: Iterable[str] = ()) -> Path:
+        """Write ``<name>.csv``, checked like :meth:`table`."""
+        self.check_state(f"{name}.csv", df, missing)
         path = self.out / f"{name}.csv"
         df.to_csv(path, index=False)
         return path
+
+    def check_state(self, file: str, df: pd.DataFrame, missing: Iterable[str] = ()) -> None:
+        """StageError naming the column and time if a time series (a ``t`` column) holds NaN or ±inf.
+
+        Columns in ``missing`` may hold NaN for "no value" (e.g. a frame without a detection); ±inf never.
+        """
+        if "t" not in df.columns:
+            return
+        t = df["t"].to_numpy(dtype=float, na_value=np.nan)
+        require_finite(f"{self.name}/{file}: column 't'", t)
+        missing = set(missing)
+        for col in df.select_dtypes("number").columns:
+            values = df[col].to_numpy(dtype=float, na_value=np.nan)
+            if col in missing:
+                values = np.where(np.isnan(values), 0.0, values)
+            require_finite(f"{self.name}/{file}: column {col!r}", values, t)
 
     def json(self, name: str, obj: Any) -> Path:
         path = self.out / f"{name}.json"
@@ -108,7 +153,7 @@ class StageContext:
     def mcap(self) -> McapLog:
         """The stage's MCAP file ``<stage>.mcap``, with the resolved config as metadata."""
         config = OmegaConf.to_yaml(self.cfg, resolve=True)
-        return McapLog(self.out / f"{self.name}.mcap", metadata={"config": {"yaml": config}})
+        return _FiniteLog(self.out / f"{self.name}.mcap", metadata={"config": {"yaml": config}})
 
     # --- helpers
     def rng(self, seed: int, *stream: int) -> np.random.Generator:
@@ -124,6 +169,32 @@ class StageContext:
             yield item
             if total and (i % step == 0 or i == total):
                 log.info("[%s] %s: %d/%d (%d %%)", self.name, desc, i, total, round(100 * i / total))
+
+
+class _FiniteLog(McapLog):
+    """An McapLog whose refusal of NaN/inf is a StageError naming the file, topic, time and field."""
+
+    def write(self, topic: str, schema_name: str, message: dict[str, Any], t_s: float) -> None:
+        try:
+            super().write(topic, schema_name, message, t_s)
+        except ValueError:
+            where, value = nonfinite(message) or ("log time", t_s)
+            raise StageError(f"{self.path.name}: {topic} at t = {t_s} s: {where} is {value}; NaN/inf cannot be "
+                             "logged — the state is no longer finite") from None
+
+
+def read_mcap(path: Path) -> list[tuple[str, float, dict[str, Any]]]:
+    """Every message of an MCAP file as (topic, log time s, decoded JSON); DataError naming it if unreadable."""
+    from mcap.reader import make_reader
+
+    try:
+        with Path(path).open("rb") as f:
+            return [(channel.topic, message.log_time / 1e9, json.loads(message.data))
+                    for _, channel, message in make_reader(f).iter_messages()]
+    except FileNotFoundError:
+        raise DataError(f"{path}: missing") from None
+    except Exception as exc:  # mcap raises several types (and struct/JSON errors) for a truncated file
+        raise DataError(f"{path}: not a readable MCAP file ({type(exc).__name__}: {exc})") from None
 
 
 def code_version() -> dict[str, Any]:

@@ -4,7 +4,7 @@ from __future__ import annotations
 import math
 
 from hydra.core.config_store import ConfigStore
-from omegaconf import DictConfig, ListConfig
+from omegaconf import DictConfig, ListConfig, OmegaConf
 
 from pipeline import schemas
 from pipeline.errors import ConfigError, require
@@ -34,6 +34,10 @@ def validate(cfg: DictConfig) -> None:
             "must be a directory path")
     for module in schemas.modules():
         if module.GROUP in cfg:
+            if missing := sorted(OmegaConf.missing_keys(cfg[module.GROUP])):
+                raise ConfigError(f"{missing[0]}: missing mandatory value; set it in conf/{module.GROUP}/ "
+                                  "or on the command line")
+            no_nan(OmegaConf.to_container(cfg[module.GROUP], resolve=True), module.GROUP)
             module.validate(cfg[module.GROUP])
 
 

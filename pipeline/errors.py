@@ -4,6 +4,8 @@ from __future__ import annotations
 import math
 from typing import Any
 
+import numpy as np
+
 
 class PipelineError(Exception):
     """An error the user can fix; its message is the whole report."""
@@ -65,3 +67,22 @@ def in_range(cfg: Any, group: str, key: str, lo: float, hi: float, *, hi_open: b
     ok = lo <= value < hi if hi_open else lo <= value <= hi
     bracket = ")" if hi_open else "]"
     require(ok, f"{group}.{key}", f"must be in [{lo}, {hi}{bracket}, got {value!r}")
+
+
+def require_finite(signal: str, values: Any, t: Any = None) -> None:
+    """Raise ``StageError`` naming ``signal`` and the first time (or index) at which ``values`` is NaN or ±inf.
+
+    ``values`` is an array whose first axis is time when ``t`` (the sample times, s) is given.
+    """
+    arr = np.asarray(values, dtype=float)
+    bad = ~np.isfinite(arr)
+    if not bad.any():
+        return
+    first = tuple(int(i) for i in np.argwhere(bad)[0])
+    value = arr[first] if first else arr.item()
+    if t is not None and first:
+        when = f"at t = {float(np.asarray(t, dtype=float)[first[0]]):.6g} s (sample {first[0]})"
+    else:
+        when = f"at index {list(first)}" if first else ""
+    raise StageError(f"{signal}: {value} {when}".rstrip()
+                     + "; the state is no longer finite — check the inputs, gains and step size")

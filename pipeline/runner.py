@@ -8,6 +8,7 @@ built in a temporary directory and renamed into place when complete, under a fil
 from __future__ import annotations
 
 import ast
+import errno
 import hashlib
 import importlib
 import importlib.util
@@ -159,11 +160,15 @@ def _sha256(path: Path) -> str:
 
 def entry_problem(entry: Path) -> str | None:
     """Why a cache entry cannot be trusted (missing/extra/changed file), or None if it is intact."""
+    if not entry.is_dir():
+        return "not a directory"
     try:
         manifest = load_json(entry / MANIFEST)
         files = manifest["files"]
     except (DataError, KeyError, TypeError) as exc:
         return f"unreadable manifest ({exc})"
+    if not isinstance(files, dict) or not all(isinstance(d, str) for d in files.values()):
+        return "unreadable manifest (no file digests)"
     present = {p.relative_to(entry).as_posix() for p in entry.rglob("*") if p.is_file()} - {MANIFEST}
     if missing := sorted(set(files) - present):
         return f"missing file {missing[0]}"
@@ -177,7 +182,7 @@ def entry_problem(entry: Path) -> str | None:
 
 def _seal(tmp: Path, st: Stage, key: str, metrics: dict[str, Any], figures: list[dict[str, str]],
           seconds: float) -> None:
-    dump_json(metrics, tmp / "metrics.json")
+    dump_json(metrics, tmp / "metrics.json", label=f"{st.name}/metrics.json")
     files = {p.relative_to(tmp).as_posix(): _sha256(p) for p in sorted(tmp.rglob("*")) if p.is_file()}
     dump_json({"stage": st.name, "key": key, "seconds": round(seconds, 3), "figures": figures, "files": files},
               tmp / MANIFEST)
@@ -190,28 +195,102 @@ def _compute(st: Stage, cfg: DictConfig, inputs: dict[str, Path], out: Path, key
     _seal(out, st, key, metrics, ctx.figures, time.perf_counter() - start)
 
 
+WRITE_ERRORS = {errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EACCES, errno.EPERM, errno.EFBIG, errno.ENOTDIR,
+                errno.EEXIST, errno.EIO}
+
+
+def write_error(exc: OSError, where: Path) -> PipelineError:
+    """An OSError while building or copying an entry as one line naming the path."""
+    path = exc.filename or where
+    reason = exc.strerror or str(exc)
+    if exc.errno in WRITE_ERRORS or exc.errno is None:
+        return PipelineError(f"{path}: cannot write ({reason}); check free space and permissions")
+    return PipelineError(f"{path}: {reason}")
+
+
+def _scratch(home: Path, name: str) -> Path:
+    """A fresh temporary name ``.tmp-<name>-<pid>-<random>`` beside the final one."""
+    return home / f".tmp-{name}-{os.getpid()}-{uuid.uuid4().hex[:8]}"
+
+
+def _remove(path: Path) -> None:
+    if path.is_dir() and not path.is_symlink():
+        shutil.rmtree(path, ignore_errors=True)
+    else:
+        path.unlink(missing_ok=True)
+
+
+def _replace(src: Path, dst: Path) -> None:
+    """Rename ``src`` to ``dst`` atomically; an old ``dst`` is first renamed aside (as a scratch name), then removed,
+    so that ``dst`` is at every moment either the old or the new one, never a partial one."""
+    old = None
+    if dst.exists() or dst.is_symlink():
+        old = _scratch(dst.parent, dst.name)
+        os.replace(dst, old)
+    os.replace(src, dst)
+    if old is not None:
+        _remove(old)
+
+
+def _clear_stale(home: Path, key: str, stage: str) -> None:
+    """Remove scratch directories of ``key`` left by a killed process (call with the key's lock held: while it
+    is held nobody else builds ``key``, so every scratch of it is stale)."""
+    for stale in sorted(home.glob(f".tmp-{key}-*")):
+        log.warning("[%s] removing %s, left by an interrupted run", stage, stale)
+        _remove(stale)
+
+
+def copy_entry(entry: Path, target: Path) -> None:
+    """Copy a sealed entry to ``target`` (a run directory's ``<stage>/``) via a scratch copy and a rename."""
+    part = _scratch(target.parent, target.name)
+    try:
+        shutil.copytree(entry, part)
+        _replace(part, target)
+    finally:
+        _remove(part)
+
+
 def materialise(st: Stage, cfg: DictConfig, inputs: dict[str, Path], cache: Path, key: str,
-                force: bool) -> tuple[Path, bool]:
-    """Return the entry directory for ``key`` and whether it was a cache hit, computing it if needed."""
+                force: bool, copy_to: Path | None = None) -> tuple[Path, bool]:
+    """Return the entry directory for ``key`` and whether it was a cache hit, computing it if needed.
+
+    Everything happens under the key's file lock, including the copy to ``copy_to``: a concurrent
+    ``rerun`` of the same key cannot replace the entry while it is being read.
+    """
     home = cache / st.name
-    home.mkdir(parents=True, exist_ok=True)
     entry = home / key
-    with FileLock(str(home / f"{key}.lock")):
-        if entry.exists() and not force:
+    try:
+        home.mkdir(parents=True, exist_ok=True)
+        lock = FileLock(str(home / f"{key}.lock"))
+        lock.acquire()
+    except OSError as exc:
+        raise write_error(exc, home) from None
+    try:
+        _clear_stale(home, key, st.name)
+        hit = False
+        if (entry.exists() or entry.is_symlink()) and not force:
             problem = entry_problem(entry)
-            if problem is None:
-                return entry, True
-            log.warning("[%s] cache entry %s discarded: %s; recomputing", st.name, entry, problem)
-        tmp = home / f".tmp-{key}-{os.getpid()}-{uuid.uuid4().hex[:8]}"
-        tmp.mkdir()
-        try:
-            _compute(st, cfg, inputs, tmp, key)
-            if entry.exists():
-                shutil.rmtree(entry)
-            os.replace(tmp, entry)
-        finally:
-            shutil.rmtree(tmp, ignore_errors=True)
-    return entry, False
+            hit = problem is None
+            if not hit:
+                log.warning("[%s] cache entry %s discarded: %s; recomputing", st.name, entry, problem)
+        if not hit:
+            tmp = _scratch(home, key)
+            try:
+                tmp.mkdir()
+                _compute(st, cfg, inputs, tmp, key)
+                _replace(tmp, entry)
+            except OSError as exc:
+                raise write_error(exc, entry) from None
+            finally:
+                _remove(tmp)
+        if copy_to is not None:
+            try:
+                copy_entry(entry, copy_to)
+            except OSError as exc:
+                raise write_error(exc, copy_to) from None
+    finally:
+        lock.release()
+    return entry, hit
 
 
 def run_stages(cfg: DictConfig, run_dir: Path, record: dict[str, Any]) -> list[dict[str, Any]]:
@@ -240,18 +319,14 @@ def run_stages(cfg: DictConfig, run_dir: Path, record: dict[str, Any]) -> list[d
             dump_json({**record, "stages": records}, run_dir / "run.json")
         try:
             if st.cached:
-                entry, hit = materialise(st, cfg, {n: inputs[n] for n in st.needs}, cache, key,
-                                         force=st.name in cfg.rerun)
-                if target.exists():
-                    shutil.rmtree(target)
-                shutil.copytree(entry, target)
+                _, hit = materialise(st, cfg, {n: inputs[n] for n in st.needs}, cache, key,
+                                     force=st.name in cfg.rerun, copy_to=target)
             else:
                 hit = False
                 target.mkdir(parents=True, exist_ok=True)
                 _compute(st, cfg, dict(inputs), target, key)
         except OSError as exc:
-            raise PipelineError(f"{exc.filename or run_dir}: cannot write ({exc.strerror}); "
-                                "check free space and permissions") from None
+            raise write_error(exc, run_dir) from None
         inputs[st.name] = target
         seconds = time.perf_counter() - start
         log.info("[%d/%d] %s: %s in %.2f s", i, len(order), st.name, "cached" if hit else "computed", seconds)

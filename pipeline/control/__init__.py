@@ -1,0 +1,6 @@
+"""Closed-loop control of the 8-cable platform: rigid-body plant, CLF-QP / PD tension controllers, simulation."""
+from pipeline.control.base import ControllerParams, StepInfo, TensionController
+from pipeline.control.factory import make_controller
+from pipeline.control.plant import Plant, PlatformModel
+
+__all__ = ["ControllerParams", "StepInfo", "TensionController", "make_controller", "Plant", "PlatformModel"]

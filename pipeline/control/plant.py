@@ -130,6 +130,22 @@ class PlatformModel:
         x, tau = ca.vertcat(s["q"], s["qd"]), ca.SX.sym("tau", 8)
         return ca.Function("xdot", [x, tau, s["m"]], [ca.vertcat(s["qd"], s["a0"] + s["B"] @ tau)])
 
+    @cached_property
+    def inverse_dynamics(self) -> ca.Function:
+        """(q, q̇, q̈, m) -> the world-frame wrench w = J τ the cables must supply for acceleration q̈:
+
+        w = [m (p̈ + g e_z) ; R (I_b (E_b η̈ + Ė_b η̇) + ω_b × I_b ω_b)]   (Newton–Euler, cf. eq. (1.4)).
+        """
+        s = self._syms
+        qdd = ca.SX.sym("qdd", 6)
+        Ib = ca.DM(np.asarray(self.rig.inertia, dtype=float))
+        wb = s["wb"]
+        wdot = s["Eb"] @ qdd[3:] + s["Ebdot_etad"]
+        w = ca.vertcat(s["m"] * (qdd[:3] + ca.DM([0.0, 0.0, self.gravity])),
+                       s["R"] @ (Ib @ wdot + ca.cross(wb, Ib @ wb)))
+        return ca.Function("inverse_dynamics", [s["q"], s["qd"], qdd, s["m"]], [w],
+                           ["q", "qd", "qdd", "m"], ["w"])
+
     def accel(self, x: np.ndarray, tau: np.ndarray, mass: float) -> np.ndarray:
         """q̈ (6,) at state x (12,) under tensions τ (8,) with platform mass ``mass``."""
         return np.asarray(self.xdot(x, tau, mass)).ravel()[6:]
@@ -172,3 +188,4 @@ class Plant:
         n = masses.shape[1]
         taus = np.repeat(np.asarray(tau, dtype=float).reshape(8, 1), n, axis=1)
         return np.asarray(self._fn(n)(x, taus, masses)).T
+

@@ -61,3 +61,10 @@ def time_grid(duration: float, rest: float, dt: float) -> np.ndarray:
     """Samples 0, dt, …, duration + rest (the motion, then the rest at home)."""
     n = int(round((duration + rest) / dt)) + 1
     return np.arange(n) * dt
+
+
+def intervals(t: np.ndarray, mask: np.ndarray) -> list[tuple[float, float]]:
+    """The time ranges [t_first, t_last] of each run of consecutive True samples of ``mask``."""
+    m = np.concatenate([[False], np.asarray(mask, dtype=bool), [False]])
+    edges = np.flatnonzero(np.diff(m.astype(np.int8)))
+    return [(float(t[a]), float(t[b - 1])) for a, b in zip(edges[::2], edges[1::2])]

@@ -129,11 +129,13 @@ def _fk_solver(pulleys: bytes, attachments: bytes) -> _FKSolver:
 
 
 def forward_kinematics(rig: Rig, lengths: np.ndarray, guess_p: np.ndarray | None = None,
-                       guess_rpy: np.ndarray | None = None, grad_tol: float = 1e-12) -> tuple[np.ndarray, np.ndarray]:
+                       guess_rpy: np.ndarray | None = None, grad_tol: float = 1e-12,
+                       max_residual: float = 1e-3) -> tuple[np.ndarray, np.ndarray]:
     """Forward kinematics, eq. (1.2): the pose (p (3,), rpy (3,)) whose cable lengths best match ``lengths`` (8,).
 
-    Starts from (guess_p, guess_rpy), default the home pose. Raises ValueError if Newton does not reach
-    |grad| <= grad_tol or leaves the frame's bounding box (the seed's constraint 0 <= p <= d).
+    Starts from (guess_p, guess_rpy), default the home pose; for noisy lengths the least-squares pose is
+    returned. Raises ValueError if the iteration does not reach |J_r^T r| <= grad_tol, ends outside the
+    frame's bounding box (the seed's 0 <= p <= d), or leaves a cable-length mismatch above max_residual (m).
     """
     lengths = np.asarray(lengths, dtype=float).reshape(8)
     if not np.all(np.isfinite(lengths)) or np.any(lengths <= 0):
@@ -143,10 +145,12 @@ def forward_kinematics(rig: Rig, lengths: np.ndarray, guess_p: np.ndarray | None
     p0 = rig.home if guess_p is None else np.asarray(guess_p, dtype=float).reshape(3)
     rpy0 = np.zeros(3) if guess_rpy is None else np.asarray(guess_rpy, dtype=float).reshape(3)
     x, grad = solver.solve(lengths, np.r_[p0, rpy0])
+    finite = bool(np.all(np.isfinite(x)))
     half = rig.frame_size / 2.0
-    inside = np.all(np.abs(x[:2]) <= half) and 0.0 <= x[2] <= rig.frame_size if np.all(np.isfinite(x)) else False
-    if not (grad <= grad_tol and inside):
+    inside = finite and bool(np.all(np.abs(x[:2]) <= half) and 0.0 <= x[2] <= rig.frame_size)
+    mismatch = float(np.max(np.abs(np.asarray(solver.residual_jacobian(x, lengths)[0])))) if finite else np.inf
+    if not (grad <= grad_tol and inside and mismatch <= max_residual):
         raise ValueError(f"forward_kinematics: no converged pose inside the frame for lengths {lengths} "
-                         f"(|grad| = {grad:.3g}, x = {x}); give a closer guess_p / guess_rpy")
-    x[3:] = (x[3:] + np.pi) % (2.0 * np.pi) - np.pi
-    return x[:3].copy(), x[3:].copy()
+                         f"(|grad| = {grad:.3g}, max length mismatch = {mismatch:.3g} m, x = {x}); "
+                         "check the lengths or give a closer guess_p / guess_rpy")
+    return x[:3].copy(), rpy_from_rotation(rotation_rpy(x[3:]))[0]

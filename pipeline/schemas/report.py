@@ -1,4 +1,4 @@
-"""Report group: where generated reports go."""
+"""Report group: where generated reports go and how they are written."""
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -12,8 +12,12 @@ GROUP = "report"
 
 @dataclass
 class Schema:
-    dir: str = "reports"   # reports/<run-name>/index.html and report.md; relative to the project root
+    dir: str = "reports"         # reports/<run-name>/index.html and report.md; relative to the project root
+    embed_figures: bool = False  # True: figures inlined in index.html as base64 (one file); else beside it
+    metrics_max_rows: int = 400  # rows of each stage's flattened metrics table
 
 
 def validate(cfg: DictConfig) -> None:
-    require(bool(cfg.dir), "report.dir", "must name a directory")
+    require(bool(cfg.dir), "report.dir", "must name a directory, e.g. report.dir=reports")
+    require(isinstance(cfg.metrics_max_rows, int) and cfg.metrics_max_rows > 0, "report.metrics_max_rows",
+            f"must be a positive integer, got {cfg.metrics_max_rows!r}")

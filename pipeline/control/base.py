@@ -1,0 +1,127 @@
+"""What every tension controller shares: parameters, the per-step record and the hold-on-failure step.
+
+A controller maps (t, state x = [q, q̇] (12,), reference r = [q_d, q̇_d, q̈_d] (18,)) to the 8 cable tensions.
+All poses are absolute (world frame, the platform CoM), angles in rad, velocities Euler-angle rates.
+When its QP fails the controller returns the last feasible tensions (initially the tension distribution
+of eq. (1.11) for the platform's weight at the first pose) and counts the failure.
+"""
+from __future__ import annotations
+
+import logging
+from abc import ABC, abstractmethod
+from dataclasses import dataclass
+
+import numpy as np
+
+from pipeline.control.plant import PlatformModel
+from pipeline.rig.statics import gravity_wrench, min_std_tensions
+
+log = logging.getLogger(__name__)
+
+KINDS = ("es_clf_qp", "clf_qp_paper", "pd_tension_distribution")
+
+
+@dataclass(frozen=True)
+class ControllerParams:
+    """Controller settings (the ``controller`` config group, as plain values; SI units)."""
+
+    kind: str = "es_clf_qp"
+    rate_hz: float = 100.0
+    solver: str = "daqp"
+    penalty: float = 0.01           # p, weight of δ² (eq. 2.7)
+    decay_rate: float = 1.0         # λ of the CLF row (clf_qp_paper; eq. 2.7)
+    q_pos: float = 16.0             # CARE weight on position error (es_clf_qp)
+    q_vel: float = 8.0              # CARE weight on velocity error (es_clf_qp)
+    r_input: float = 1.0            # CARE weight on the virtual input μ (es_clf_qp)
+    epsilon: float = 0.05           # RES-CLF time-scale ε (es_clf_qp): gains ×1/ε², decay ×1/ε
+    margin_weight: float = 1.0      # pull of the tensions toward mid-range in null(J) (es_clf_qp)
+    tracking_weights: tuple[float, ...] = (1000.0, 1000.0, 1000.0, 1.0, 1.0, 1.0)  # W on μ − μ* (es_clf_qp)
+    disturbance_observer: bool = True
+    observer_bandwidth_rad_s: float = 400.0
+    observer_rotations: bool = False
+    kp: float = 400.0               # PD gains (pd_tension_distribution), 1/s²
+    kd: float = 40.0                # 1/s
+
+
+@dataclass(frozen=True)
+class StepInfo:
+    """Record of one control step: QP success, CLF value and model derivative, relaxation, solve time."""
+
+    ok: bool
+    V: float
+    Vdot: float
+    delta: float
+    solve_us: float
+
+
+def angle_error(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a − b wrapped to (−π, π]."""
+    return np.pi - np.mod(np.pi - (np.asarray(a) - np.asarray(b)), 2.0 * np.pi)
+
+
+def pose_error(q: np.ndarray, q_d: np.ndarray) -> np.ndarray:
+    """q − q_d with the angle part wrapped; works on (6,) or (N,6)."""
+    e = np.array(q, dtype=float) - q_d
+    e[..., 3:] = angle_error(np.asarray(q)[..., 3:], np.asarray(q_d)[..., 3:])
+    return e
+
+
+class TensionController(ABC):
+    """Base class: ``step(t, x, ref) -> τ`` with hold-last-feasible on QP failure.
+
+    Subclasses implement ``_solve(t, x, ref) -> (τ, StepInfo)`` and ``lyapunov``; ``clf_rate`` is the λ of
+    the condition V̇ + λ V ≤ δ the controller imposes.
+    """
+
+    clf_rate: float = 0.0
+
+    def __init__(self, model: PlatformModel, params: ControllerParams, model_mass: float | None = None) -> None:
+        self.model, self.params = model, params
+        self.rig = model.rig
+        self.rate_hz = float(params.rate_hz)
+        self.period = 1.0 / self.rate_hz
+        self.nominal_mass = float(model.rig.mass if model_mass is None else model_mass)
+        self.model_mass = self.nominal_mass
+        self.lo, self.hi = float(self.rig.tension_min), float(self.rig.tension_max)
+        self.tau_mid = np.full(8, 0.5 * (self.lo + self.hi))
+        self.failures = 0
+        self.last = StepInfo(True, 0.0, 0.0, 0.0, 0.0)
+        self._hold: np.ndarray | None = None
+
+    def reset(self) -> None:
+        """Forget the past (warm starts, held tensions, estimates, counters); model mass back to nominal."""
+        self.failures = 0
+        self._hold = None
+        self.model_mass = self.nominal_mass
+
+    def set_model_mass(self, mass: float) -> None:
+        """Tell the controller's model the platform mass (e.g. a drone landing that is announced)."""
+        self.model_mass = float(mass)
+
+    def _initial_hold(self, q: np.ndarray) -> np.ndarray:
+        J = np.asarray(self.model.structure(q))
+        tau = min_std_tensions(J, gravity_wrench(self.rig, self.model_mass), self.lo, self.hi)[0]
+        return tau if np.all(np.isfinite(tau)) else self.tau_mid.copy()
+
+    def step(self, t: float, x: np.ndarray, ref: np.ndarray) -> np.ndarray:
+        """Tensions (8,) for state x (12,) and reference ref (18,) at time t; see :attr:`last`."""
+        x = np.asarray(x, dtype=float)
+        ref = np.asarray(ref, dtype=float)
+        if self._hold is None:
+            self._hold = self._initial_hold(x[:6])
+        tau, info = self._solve(float(t), x, ref)
+        if info.ok:
+            self._hold = tau
+        else:
+            self.failures += 1
+            log.debug("QP failure at t=%.4f s; holding the last feasible tensions", t)
+        self.last = info
+        return self._hold.copy()
+
+    @abstractmethod
+    def _solve(self, t: float, x: np.ndarray, ref: np.ndarray) -> tuple[np.ndarray, StepInfo]:
+        """One QP: tensions and the step record (``ok`` False on failure)."""
+
+    @abstractmethod
+    def lyapunov(self, e: np.ndarray, e_dot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """V and its true time derivative from errors e = x − x_d (N,12) and ė = ẋ − ẋ_d (N,12)."""

@@ -1,0 +1,160 @@
+"""FCL reference collision model of the rig: cables, platform box, frame members and extra meshes.
+
+python-fcl objects, rebuilt per pose (cable lengths change):
+* cable-cable: each cable a capsule of radius d/2 along [A_i, a_i]; pairs sharing a node are skipped
+  (pipeline.rig.interference explains why). Capsules touch iff the segment distance is <= d. Broadphase:
+  the capsules' axis-aligned bounding boxes, vectorised over poses (the python-fcl broadphase manager
+  returns fresh wrapper objects to its callback, so pairs could not be filtered by cable); narrowphase:
+  fcl.collide.
+* cable-solid: each cable's centreline without its first and last TRIM_M (where it touches the platform
+  and the pulley corner by construction) as a zero-radius capsule; contact iff its FCL distance to the
+  platform box is <= GAP_M, or it collides with a mesh (thickened to GAP_M). This is the geometric
+  meaning of the angle test of §3.1.3: a cable leaving the box at clearance angle phi is at distance
+  TRIM_M sin(phi) from it after TRIM_M.
+* obstacles: triangle meshes (trimesh) as fcl.BVHModel, fixed in the world (the frame members) or
+  carried by the platform (a payload); contact means intersection (fcl.collide: cheap for distant
+  meshes, where a distance query would traverse both BVHs). A platform-carried mesh is not tested
+  against the platform, and meshes are surfaces (a cable wholly inside one is missed).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import fcl
+import numpy as np
+import trimesh
+
+from pipeline.rig.geometry import Rig
+from pipeline.rig.interference import GAP_M, PAIRS, TRIM_M, member_boxes, shared_nodes
+
+
+@dataclass(frozen=True)
+class Obstacle:
+    """A triangle mesh, in world coordinates or (``on_platform``) in the platform body frame."""
+
+    name: str
+    vertices: np.ndarray  # (V,3)
+    faces: np.ndarray     # (F,3) int
+    on_platform: bool = False
+
+
+def frame_members(frame_size: float, section: float) -> Obstacle:
+    """The 12 edge members of the frame (interference.member_boxes) as one triangle mesh."""
+    lo, hi = member_boxes(frame_size, section)
+    mesh = trimesh.util.concatenate([
+        trimesh.creation.box(extents=b - a, transform=trimesh.transformations.translation_matrix((a + b) / 2))
+        for a, b in zip(lo, hi)])
+    return Obstacle("frame", np.asarray(mesh.vertices), np.asarray(mesh.faces), on_platform=False)
+
+
+def load_mesh(path: str | Path, on_platform: bool, offset: np.ndarray | None = None,
+              scale: float = 1.0) -> Obstacle:
+    """Load a triangle mesh file with trimesh (scaled, then shifted by ``offset``); ValueError if not a mesh."""
+    path = Path(path)
+    try:
+        mesh = trimesh.load(path, force="mesh")
+    except Exception as exc:  # trimesh raises many types for unreadable files
+        raise ValueError(f"{path}: not a readable mesh ({type(exc).__name__}: {exc})") from None
+    if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
+        raise ValueError(f"{path}: contains no triangles")
+    vertices = np.asarray(mesh.vertices, dtype=float) * scale + (np.zeros(3) if offset is None else offset)
+    return Obstacle(path.stem, vertices, np.asarray(mesh.faces), on_platform=on_platform)
+
+
+def _bvh(ob: Obstacle) -> fcl.BVHModel:
+    model = fcl.BVHModel()
+    model.beginModel(len(ob.vertices), len(ob.faces))
+    model.addSubModel(ob.vertices, ob.faces)
+    model.endModel()
+    return model
+
+
+def z_to(u: np.ndarray) -> np.ndarray:
+    """Unit quaternions (w, x, y, z) rotating e_z onto the unit vectors u (...,3)."""
+    q = np.stack([1.0 + u[..., 2], -u[..., 1], u[..., 0], np.zeros(u.shape[:-1])], axis=-1)
+    flip = q[..., 0] < 1e-9
+    q[flip] = [0.0, 1.0, 0.0, 0.0]
+    return q / np.linalg.norm(q, axis=-1, keepdims=True)
+
+
+RIBBON_M = 1e-9
+"""Width of the sliver triangle that stands for a centreline in FCL (BVH-BVH distances are exact
+triangle-triangle distances; FCL's GJK for zero-radius capsules was off by up to 0.2 mm here)."""
+
+
+def ribbons(p0: np.ndarray, p1: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Vertices (N, 3k, 3) and faces (k, 3) of sliver triangles (p0, p1, p0 + RIBBON_M e), e a unit
+    normal of the segment, along the k segments [p0, p1] (N,k,3)."""
+    d = p1 - p0
+    side = np.cross(d, [1.0, 0.0, 0.0])
+    weak = np.linalg.norm(side, axis=-1) < 1e-3 * np.linalg.norm(d, axis=-1)
+    side[weak] = np.cross(d[weak], [0.0, 1.0, 0.0])
+    side *= RIBBON_M / np.linalg.norm(side, axis=-1, keepdims=True)
+    v = np.stack([p0, p1, p0 + side], axis=2).reshape(len(p0), -1, 3)
+    return v, np.arange(3 * p0.shape[1]).reshape(-1, 3)
+
+
+class CollisionScene:
+    """FCL model of one rig plus obstacles; :meth:`check` evaluates poses one by one."""
+
+    def __init__(self, rig: Rig, obstacles: tuple[Obstacle, ...] = ()) -> None:
+        self.rig = rig
+        self.obstacles = tuple(obstacles)
+        box = trimesh.creation.box(extents=[rig.width, rig.width, rig.height])
+        self._box = _bvh(Obstacle("platform", np.asarray(box.vertices), np.asarray(box.faces)))
+        self._half = np.array([rig.width, rig.width, rig.height]) / 2.0
+        self._pairs = PAIRS[~shared_nodes(rig)]
+        self._world = [fcl.CollisionObject(_bvh(o), fcl.Transform()) for o in obstacles if not o.on_platform]
+        self._carried = [_bvh(o) for o in obstacles if o.on_platform]
+        self._request = fcl.CollisionRequest()
+        self._result = fcl.CollisionResult()
+        self._dist_request = fcl.DistanceRequest()
+
+    def _near(self, a: fcl.CollisionObject, b: fcl.CollisionObject) -> bool:
+        """Contact: FCL distance <= GAP_M (FCL reports -1 for intersecting objects)."""
+        return fcl.distance(a, b, self._dist_request, fcl.DistanceResult()) <= GAP_M
+
+    def _touch(self, a: fcl.CollisionObject, b: fcl.CollisionObject) -> bool:
+        """Contact: FCL collision (the returned contact count is this call's; the result object is reused)."""
+        return fcl.collide(a, b, self._request, self._result) > 0
+
+    def check(self, p: np.ndarray, R: np.ndarray, which: tuple[str, ...] = ("cable_cable", "cable_platform",
+                                                                           "obstacle")) -> dict[str, np.ndarray]:
+        """Per-pose booleans for the requested checks; p (N,3) world CoM positions, R (N,3,3)."""
+        rig = self.rig
+        p = np.asarray(p, dtype=float).reshape(-1, 3)
+        R = np.broadcast_to(np.asarray(R, dtype=float), (len(p), 3, 3))
+        start = p[:, None, :] + np.einsum("nij,kj->nki", R, rig.attachments)
+        l = rig.pulleys[None] - start
+        length = np.linalg.norm(l, axis=-1)
+        u = l / length[..., None]
+        q, mid = z_to(u), start + 0.5 * l
+        # trimmed centrelines: a BVH is a surface, so a centreline wholly inside the box (its pulley inside
+        # the platform) has no surface contact; containment of its first point is tested directly
+        verts, faces = ribbons(start + TRIM_M * u, rig.pulleys[None] - TRIM_M * u)
+        first = np.einsum("nji,nkj->nki", R, start + TRIM_M * u - p[:, None, :])
+        inside = np.all(np.abs(first) <= self._half, axis=-1).any(axis=1)
+        out = {k: np.zeros(len(p), dtype=bool) for k in which}
+        radius = rig.cable_diameter / 2.0
+        # broadphase: capsule pairs whose axis-aligned bounding boxes overlap (vectorised); narrowphase: FCL
+        ends = np.stack([start, np.broadcast_to(rig.pulleys, start.shape)])
+        box_lo, box_hi = ends.min(axis=0) - radius, ends.max(axis=0) + radius
+        i, j = self._pairs[:, 0], self._pairs[:, 1]
+        overlap = np.all((box_lo[:, i] <= box_hi[:, j]) & (box_lo[:, j] <= box_hi[:, i]), axis=-1)
+        for n in range(len(p)):
+            if "cable_cable" in which:
+                caps = [fcl.CollisionObject(fcl.Capsule(radius, length[n, k]), fcl.Transform(q[n, k], mid[n, k]))
+                        for k in range(8)]
+                out["cable_cable"][n] = any(self._touch(caps[a], caps[b]) for a, b in self._pairs[overlap[n]])
+            if "cable_platform" not in which and "obstacle" not in which:
+                continue
+            lines = fcl.CollisionObject(_bvh(Obstacle("cables", verts[n], faces)), fcl.Transform())
+            box = fcl.CollisionObject(self._box, fcl.Transform(R[n], p[n]))
+            if "cable_platform" in which:
+                out["cable_platform"][n] = inside[n] or self._near(box, lines)
+            if "obstacle" in which:
+                carried = [fcl.CollisionObject(m, fcl.Transform(R[n], p[n])) for m in self._carried]
+                out["obstacle"][n] = (any(self._touch(w, s) for w in self._world for s in (box, lines, *carried))
+                                      or any(self._touch(c, lines) for c in carried))
+        return out

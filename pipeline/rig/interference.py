@@ -1,0 +1,213 @@
+"""Cable-cable (eq. (3.4), §3.1.2) and cable-platform (§3.1.3) interference, exact and vectorised.
+
+Cable i is the segment from its attachment A_i = p + R b_i to its pulley a_i (eq. (1.1)).
+
+Cable-cable: two cables interfere when the distance between the *segments* is <= the cable diameter
+(two capsules of radius d/2 touch). The paper's eq. (3.4) measures the distance between the infinite
+lines through a_i along u_i; since a segment lies on its line, line distance <= segment distance, so the
+line test is only ever more pessimistic: it serves here as an exact prefilter, and both verdicts are
+reported. Pairs whose attachment points coincide (within d) share a node by design -- e.g. W1, where
+w = 2c puts two lower attachments on the same edge midpoint. Two straight segments from a common point
+meet nowhere else unless collinear, so such pairs are not tested (counting the node would make W1 0 %).
+
+Cable-platform: the cable leaves the convex platform box from a point on its surface. It stays outside
+the box iff its body-frame direction u_b has a positive component along the outward normal of at least
+one face containing the attachment (a corner: three faces, an edge point: two); by convexity nothing
+further along the cable can re-enter. We count grazing as contact: the clearance
+sqrt(sum_f max(0, n_f.u_b)^2) must exceed GRAZE = GAP_M / TRIM_M. This equals, for a centreline starting
+TRIM_M after the attachment, its distance to the box divided by TRIM_M -- exactly what the FCL reference
+(pipeline.rig.collision) measures, so both agree away from the 1 mrad boundary.
+"""
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+
+from pipeline.rig.geometry import Rig
+
+PAIRS = np.array(list(itertools.combinations(range(8), 2)), dtype=np.intp)
+"""The 28 cable pairs (i, j), i < j."""
+
+TRIM_M = 1e-3
+"""Length of cable next to the attachment (and the pulley) that FCL ignores: it touches by construction."""
+
+GAP_M = 1e-6
+"""A trimmed cable centreline closer than this to a solid is in contact."""
+
+GRAZE = GAP_M / TRIM_M
+"""Clearance (rad, small-angle) at or below which a cable leaving the platform counts as touching it."""
+
+
+def shared_nodes(rig: Rig) -> np.ndarray:
+    """(28,) bool: pairs whose body-frame attachments lie within one cable diameter (a shared node)."""
+    b = rig.attachments
+    return np.linalg.norm(b[PAIRS[:, 0]] - b[PAIRS[:, 1]], axis=1) <= rig.cable_diameter
+
+
+def segment_distance(p1: np.ndarray, q1: np.ndarray, p2: np.ndarray, q2: np.ndarray) -> np.ndarray:
+    """Minimum distance between segments [p1, q1] and [p2, q2]; arrays (..., 3) -> (...).
+
+    Closest points s, t in [0, 1] of p1 + s d1 and p2 + t d2 (Ericson, Real-Time Collision Detection
+    §5.1.9): the unconstrained line solution clamped to the unit square, one edge at a time.
+    """
+    d1, d2, r = q1 - p1, q2 - p2, p1 - p2
+    a = np.einsum("...i,...i->...", d1, d1)
+    e = np.einsum("...i,...i->...", d2, d2)
+    f = np.einsum("...i,...i->...", d2, r)
+    c = np.einsum("...i,...i->...", d1, r)
+    b = np.einsum("...i,...i->...", d1, d2)
+    denom = a * e - b * b
+    tiny = np.finfo(float).tiny
+    a_, e_ = np.maximum(a, tiny), np.maximum(e, tiny)      # a = 0 or e = 0: a segment is a point
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = np.where(denom > 1e-15 * a * e, np.clip((b * f - c * e) / denom, 0.0, 1.0), 0.0)
+        t = (b * s + f) / e_
+        s = np.where(t < 0.0, np.clip(-c / a_, 0.0, 1.0), np.where(t > 1.0, np.clip((b - c) / a_, 0.0, 1.0), s))
+    t = np.clip(t, 0.0, 1.0)
+    point2, point1 = e <= tiny, a <= tiny
+    s = np.where(point2, np.clip(-c / a_, 0.0, 1.0), np.where(point1, 0.0, s))
+    t = np.where(point2, 0.0, np.where(point1, np.clip(f / e_, 0.0, 1.0), t))
+    gap = r + d1 * s[..., None] - d2 * t[..., None]
+    return np.sqrt(np.einsum("...i,...i->...", gap, gap))
+
+
+def line_distance(a_i: np.ndarray, u_i: np.ndarray, a_j: np.ndarray, u_j: np.ndarray) -> np.ndarray:
+    """Distance between the infinite lines a + lambda u, eq. (3.4): |(a_i - a_j).(u_i x u_j)| / |u_i x u_j|.
+
+    Parallel lines (|u_i x u_j| ~ 0, where (3.4) is 0/0) get their perpendicular distance |(a_i - a_j) x u_i|.
+    """
+    da = a_i - a_j
+    n = np.cross(u_i, u_j)
+    nn = np.linalg.norm(n, axis=-1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        skew = np.abs(np.einsum("...i,...i->...", da, n)) / nn
+    return np.where(nn > 1e-12, skew, np.linalg.norm(np.cross(da, u_i), axis=-1))
+
+
+def cable_cable(rig: Rig, start: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(segment verdict, line verdict (3.4)) per pose: some non-shared pair within the cable diameter.
+
+    start (N,8,3) attachment points A_i (world), u (N,8,3) unit directions towards the pulleys.
+    Eq. (3.4) for all pairs at once from the Pluecker moments w_i = a_i x u_i: the triple product
+    (a_i - a_j).(u_i x u_j) = w_i.u_j + w_j.u_i and |u_i x u_j|^2 = 1 - (u_i.u_j)^2, so the line test
+    d_ij <= d reads (w_i.u_j + w_j.u_i)^2 <= d^2 (1 - (u_i.u_j)^2). Pairs passing it (the line distance
+    is a lower bound of the segment distance) get the exact segment distance.
+    """
+    d = rig.cable_diameter
+    pulleys = rig.pulleys
+    pairs = PAIRS[~shared_nodes(rig)]
+    i, j = pairs[:, 0], pairs[:, 1]
+    ux, uy, uz = np.ascontiguousarray(u.transpose(2, 1, 0))        # (8, N) each: poses contiguous
+    ax, ay, az = (pulleys[:, k, None] for k in range(3))
+    wx, wy, wz = ay * uz - az * uy, az * ux - ax * uz, ax * uy - ay * ux
+    triple = wx[i] * ux[j] + wy[i] * uy[j] + wz[i] * uz[j] + wx[j] * ux[i] + wy[j] * uy[i] + wz[j] * uz[i]
+    cos = ux[i] * ux[j] + uy[i] * uy[j] + uz[i] * uz[j]
+    sin2 = 1.0 - cos * cos
+    line_hit = (triple * triple <= d * d * sin2).T                  # (N, pairs)
+    parallel = (sin2 <= 1e-12).T
+    if parallel.any():
+        n, k = np.nonzero(parallel)
+        line_hit[n, k] = line_distance(pulleys[i[k]], u[n, i[k]], pulleys[j[k]], u[n, j[k]]) <= d
+    n, k = np.nonzero(line_hit)
+    seg = segment_distance(start[n, i[k]], pulleys[i[k]], start[n, j[k]], pulleys[j[k]]) <= d
+    seg_hit = np.zeros(u.shape[0], dtype=bool)
+    seg_hit[n[seg]] = True
+    return seg_hit, line_hit.any(axis=1)
+
+
+def face_signs(rig: Rig) -> np.ndarray:
+    """(8,3) outward normal sign of the platform faces containing each attachment (0: face not active)."""
+    half = np.array([rig.width, rig.width, rig.height]) / 2.0
+    b = rig.attachments
+    on = np.isclose(np.abs(b), half, rtol=0.0, atol=1e-9 * rig.frame_size)
+    if not np.all(on.any(axis=1)) or np.any(np.abs(b) > half + 1e-9 * rig.frame_size):
+        raise ValueError("cable_platform: every attachment must lie on the platform surface")
+    return np.where(on, np.sign(b), 0.0)
+
+
+def platform_clearance(rig: Rig, u_body: np.ndarray) -> np.ndarray:
+    """(N,8) sqrt(sum_f max(0, n_f.u_b)^2) over the faces containing each attachment, §3.1.3.
+
+    u_body (N,8,3): cable directions (attachment -> pulley) in the body frame.
+    """
+    s = face_signs(rig)
+    return np.sqrt(np.sum(np.maximum(s[None] * u_body, 0.0) ** 2, axis=-1))
+
+
+def cable_platform(rig: Rig, u_body: np.ndarray) -> np.ndarray:
+    """(N,) bool: some cable enters or grazes the platform at its attachment (clearance <= GRAZE)."""
+    return np.any(platform_clearance(rig, u_body) <= GRAZE, axis=-1)
+
+
+def member_boxes(frame_size: float, section: float) -> tuple[np.ndarray, np.ndarray]:
+    """The 12 edge members of the cubic frame as axis-aligned boxes (lower (12,3), upper (12,3) corners).
+
+    Square tubes of side ``section`` just outside the cube [-L/2, L/2]^2 x [0, L]: their inner faces are
+    the cube's faces, so the pulleys (at the corners) sit on them.
+    """
+    L, s = frame_size, section
+    lo, hi = [], []
+    for axis in range(3):
+        others = [k for k in range(3) if k != axis]
+        for su in (-1, 1):
+            for sv in (-1, 1):
+                centre = np.array([0.0, 0.0, L / 2])
+                for k, sign in zip(others, (su, sv)):
+                    centre[k] += sign * (L / 2 + s / 2)
+                half = np.full(3, s / 2)
+                half[axis] = L / 2 + s
+                lo.append(centre - half)
+                hi.append(centre + half)
+    return np.array(lo), np.array(hi)
+
+
+def segment_box_contact(p0: np.ndarray, p1: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """Whether segments [p0, p1] (...,3) meet any of the boxes [lo_b, hi_b] (B,3) (slab test); (...)."""
+    d = (p1 - p0)[..., None, :]
+    q = p0[..., None, :]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t1, t2 = (lo - q) / d, (hi - q) / d
+    flat = d == 0
+    inside = (q >= lo) & (q <= hi)
+    t_in = np.where(flat, np.where(inside, -np.inf, np.inf), np.minimum(t1, t2)).max(axis=-1)
+    t_out = np.where(flat, np.where(inside, np.inf, -np.inf), np.maximum(t1, t2)).min(axis=-1)
+    return np.any((t_in <= t_out) & (t_out >= 0.0) & (t_in <= 1.0), axis=-1)
+
+
+def box_box_contact(p: np.ndarray, R: np.ndarray, half: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """Whether oriented boxes (centre p (N,3), axes R (N,3,3), half extents (3,)) touch any axis-aligned
+    box [lo_b, hi_b] (B,3): separating-axis test on the 15 face and edge-cross axes; (N,)."""
+    centre, ext = (lo + hi) / 2.0, (hi - lo) / 2.0
+    Rt = np.swapaxes(R, 1, 2)                                            # rows: the box axes
+    eye = np.broadcast_to(np.eye(3), R.shape)
+    cross = np.cross(eye[:, :, None, :], Rt[:, None, :, :]).reshape(-1, 9, 3)
+    axes = np.concatenate([eye, Rt, cross], axis=1)                      # (N,15,3)
+    gap = centre[None, :, :] - p[:, None, :]                             # (N,B,3)
+    dist = np.abs(np.einsum("nab,nkb->nka", axes, gap))                  # (N,B,15)
+    r_obb = np.abs(axes @ R) @ half                                      # (N,15)
+    r_aabb = np.abs(axes) @ ext.T                                        # (N,15,B)
+    separated = dist > r_obb[:, None, :] + np.swapaxes(r_aabb, 1, 2)
+    return np.any(~np.any(separated, axis=-1), axis=-1)
+
+
+def frame_contact(rig: Rig, section: float, p: np.ndarray, R: np.ndarray) -> np.ndarray:
+    """(N,) bool: the platform box, or a cable centreline without its first and last TRIM_M, meets a
+    frame member (closed boxes: touching counts); p (N,3), R (N,3,3)."""
+    lo, hi = member_boxes(rig.frame_size, section)
+    half = np.array([rig.width, rig.width, rig.height]) / 2.0
+    start = p[:, None, :] + np.einsum("nij,kj->nki", R, rig.attachments)
+    l = rig.pulleys[None] - start
+    u = l / np.linalg.norm(l, axis=-1, keepdims=True)
+    p0, p1 = start + TRIM_M * u, rig.pulleys[None] - TRIM_M * u
+    # a thread with both ends inside the cube shrunk by GAP_M stays there (convexity): only test the others
+    test = ~(_in_cube(p0, rig.frame_size, GAP_M) & _in_cube(p1, rig.frame_size, GAP_M))
+    threads = np.zeros(p0.shape[:2], dtype=bool)
+    threads[test] = segment_box_contact(p0[test], p1[test], lo, hi)
+    return box_box_contact(p, R, half, lo, hi) | threads.any(axis=-1)
+
+
+def _in_cube(x: np.ndarray, size: float, margin: float) -> np.ndarray:
+    """Points (...,3) strictly inside the frame cube shrunk by ``margin``."""
+    return (np.all(np.abs(x[..., :2]) < size / 2 - margin, axis=-1)
+            & (x[..., 2] > margin) & (x[..., 2] < size - margin))

@@ -1,0 +1,175 @@
+"""Feasible workspace (seed Ch. 3, algorithm of Fig. 3.7): static feasibility and interference per pose.
+
+A pose is *feasible* when some tau >= 0 balances the platform's weight (eqs. (3.1)-(3.3)) and no cable
+touches another cable (eq. (3.4), as segments), the platform (§3.1.3), a frame member, or an extra
+mesh (a payload; FCL). The tension-limited variant (tension_min <= tau <= tension_max,
+"wrench") is reported beside it. Everything is vectorised over poses and processed in chunks.
+"""
+from __future__ import annotations
+
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+
+import numpy as np
+
+from pipeline.rig.collision import CollisionScene, frame_members
+from pipeline.rig.feasibility import TensionSpace, feasible_in, tension_space
+from pipeline.rig.geometry import Rig
+from pipeline.rig.kinematics import rotation_rpy
+from pipeline.rig.interference import GAP_M, cable_cable, cable_platform, frame_contact
+from pipeline.rig.statics import gravity_wrench
+
+CHUNK = 16384
+"""Default poses per chunk: about 60 MB of temporaries, far below the 2 GiB budget."""
+
+KEYS = ("static", "wrench", "cable_cable", "line_cable_cable", "cable_platform", "frame", "mesh", "feasible")
+
+
+def grid_positions(frame_size: float, step: float, kind: str = "cells") -> np.ndarray:
+    """Platform-centre positions (G,3) filling the frame [-L/2, L/2]^2 x [0, L] at spacing ``step``.
+
+    ``kind="cells"``: the centres of the n = floor(L/step) cubic cells per axis (centred in the frame),
+    each standing for its share of the frame volume -- Table 3.2 reports a volume percentage (1 cm: 45^3 =
+    91 125 points). ``kind="nodes"``: the n + 1 grid nodes per axis including the frame faces (46^3).
+    """
+    n = int(np.floor(frame_size / step + 1e-9))
+    if kind == "cells":
+        axis = (np.arange(n) - (n - 1) / 2.0) * step
+    elif kind == "nodes":
+        axis = (np.arange(n + 1) - n / 2.0) * step
+    else:
+        raise ValueError(f"grid_positions: kind must be 'cells' or 'nodes', got {kind!r}")
+    x, y, z = np.meshgrid(axis, axis, axis + frame_size / 2.0, indexing="ij")
+    return np.column_stack([x.ravel(), y.ravel(), z.ravel()])
+
+
+def _subset(space: TensionSpace, mask: np.ndarray) -> TensionSpace:
+    return TensionSpace(space.tau0[mask], space.V[mask], space.full_rank[mask])
+
+
+def _chunk(rig: Rig, p: np.ndarray, R: np.ndarray, wrench: np.ndarray) -> dict[str, np.ndarray]:
+    """All analytic verdicts for one block of poses; R (n,3,3), or (3,3) shared by the block."""
+    if R.ndim == 2:
+        rb = np.broadcast_to(rig.attachments @ R.T, (len(p), 8, 3))
+    else:
+        rb = np.einsum("nij,kj->nki", R, rig.attachments)
+    start = p[:, None, :] + rb
+    l = rig.pulleys[None] - start
+    u = l / np.sqrt(np.einsum("nki,nki->nk", l, l))[..., None]
+    J = np.empty((len(p), 6, 8))                      # eq. (1.3), as pipeline.rig.kinematics.structure_matrix
+    J[:, :3] = u.transpose(0, 2, 1)
+    rx, ry, rz = rb[..., 0], rb[..., 1], rb[..., 2]
+    ux, uy, uz = u[..., 0], u[..., 1], u[..., 2]
+    J[:, 3], J[:, 4], J[:, 5] = ry * uz - rz * uy, rz * ux - rx * uz, rx * uy - ry * ux
+    space = tension_space(J, wrench)
+    static = feasible_in(space)
+    within = np.zeros(len(p), dtype=bool)
+    within[static] = feasible_in(_subset(space, static), rig.tension_min, rig.tension_max)
+    segment, line = cable_cable(rig, start, u)
+    u_body = u @ R if R.ndim == 2 else np.einsum("nji,nkj->nki", R, u)
+    return {"static": static, "wrench": within, "cable_cable": segment,
+            "cable_platform": cable_platform(rig, u_body), "line_cable_cable": line}
+
+
+def check_poses(rig: Rig, p: np.ndarray, R: np.ndarray, wrench: np.ndarray | None = None,
+                chunk: int = CHUNK, frame_section: float | None = None,
+                scene: CollisionScene | None = None) -> dict[str, np.ndarray]:
+    """Per-pose feasibility verdicts; p (N,3) world CoM positions, R (N,3,3) rotations or one (3,3).
+
+    ``wrench`` (6,): what the cables must supply, default the platform weight (eq. (1.4) at rest).
+    ``frame_section``: side of the square frame members (None: no members). ``scene``: FCL model of
+    extra meshes (payload, ...). Members and meshes are checked only on the poses that pass everything
+    else -- the only ones they can change -- and are False elsewhere.
+    Returns boolean arrays (N,): "static" (tau >= 0 exists), "wrench" (within the tension limits),
+    "cable_cable" (segment distance), "line_cable_cable" (the paper's line distance (3.4), for
+    comparison), "cable_platform", "frame", "mesh" and "feasible" = static and no contact of any kind.
+    """
+    p = np.asarray(p, dtype=float).reshape(-1, 3)
+    R = np.asarray(R, dtype=float)
+    f = gravity_wrench(rig) if wrench is None else np.asarray(wrench, dtype=float)
+    out = {k: np.zeros(len(p), dtype=bool) for k in KEYS}
+    for s in range(0, len(p), chunk):
+        part = _chunk(rig, p[s:s + chunk], R if R.ndim == 2 else R[s:s + chunk], f)
+        for k, v in part.items():
+            out[k][s:s + chunk] = v
+    R = np.broadcast_to(R, (len(p), 3, 3))
+    clear = out["static"] & ~out["cable_cable"] & ~out["cable_platform"]
+    if frame_section is not None:
+        todo = np.nonzero(clear)[0]
+        todo = todo[~_platform_inside(rig, p[todo], R[todo])]
+        out["frame"][todo] = frame_contact(rig, frame_section, p[todo], np.ascontiguousarray(R[todo]))
+        clear &= ~out["frame"]
+    if scene is not None and scene.obstacles:
+        todo = np.nonzero(clear)[0]
+        out["mesh"][todo] = scene.check(p[todo], R[todo], which=("obstacle",))["obstacle"]
+        clear &= ~out["mesh"]
+    out["feasible"] = clear
+    return out
+
+
+def _platform_inside(rig: Rig, p: np.ndarray, R: np.ndarray) -> np.ndarray:
+    """Platform box strictly inside the frame cube shrunk by GAP_M: then neither it nor any cable (both
+    ends in the closed cube, hence all of it) can reach a frame member, which lies outside the cube."""
+    corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=float)
+    corners *= np.array([rig.width, rig.width, rig.height]) / 2.0
+    world = p[:, None, :] + np.einsum("nij,kj->nki", R, corners)
+    half, margin = rig.frame_size / 2.0, GAP_M
+    inside = (np.all(np.abs(world[..., :2]) < half - margin, axis=-1)
+              & (world[..., 2] > margin) & (world[..., 2] < rig.frame_size - margin))
+    return np.all(inside, axis=1)
+
+
+COMPARED = ("cable_cable", "cable_platform", "frame")
+"""Fast-path verdicts compared with the FCL reference."""
+
+
+@dataclass(frozen=True)
+class CaseMap:
+    """One rotation case over the grid: the verdicts of :func:`check_poses` and the FCL comparison."""
+
+    rpy_deg: tuple[float, float, float]
+    verdicts: dict[str, np.ndarray]
+    fcl: dict[str, dict[str, int]]     # per compared check: {"agree", "fast_only", "fcl_only"}
+    fcl_poses: int
+
+
+def fcl_reference(rig: Rig, p: np.ndarray, R: np.ndarray, frame_section: float | None) -> dict[str, np.ndarray]:
+    """FCL verdicts (pipeline.rig.collision) at poses (p, R) for the checks in COMPARED."""
+    scene = CollisionScene(rig, (frame_members(rig.frame_size, frame_section),) if frame_section else ())
+    ref = scene.check(p, R, ("cable_cable", "cable_platform") + (("obstacle",) if frame_section else ()))
+    if frame_section:
+        ref["frame"] = ref.pop("obstacle")
+    return ref
+
+
+def agreement(fast: dict[str, np.ndarray], ref: dict[str, np.ndarray]) -> dict[str, dict[str, int]]:
+    """Per check: poses where fast and reference agree, and where only one of them reports contact."""
+    return {k: {"agree": int(np.sum(fast[k] == ref[k])), "fast_only": int(np.sum(fast[k] & ~ref[k])),
+                "fcl_only": int(np.sum(~fast[k] & ref[k]))} for k in ref}
+
+
+def map_cases(rig: Rig, positions: np.ndarray, cases_rpy_deg: list[tuple[float, float, float]],
+              frame_section: float | None = None, scene: CollisionScene | None = None,
+              fcl_sample: int = 0, rng: np.random.Generator | None = None, threads: int = 1,
+              chunk: int = CHUNK) -> list[CaseMap]:
+    """Check every grid position for each rotation case, and compare ``fcl_sample`` random grid poses
+    per case with FCL. The cases run in a pool of ``threads`` (numpy releases the GIL) while the FCL
+    reference (Python-bound) runs in the calling thread. The frame check is compared on every sampled
+    pose (recomputed analytically there, not only where :func:`check_poses` needs it)."""
+    rotations = [rotation_rpy(np.deg2rad(np.asarray(c, dtype=float)))[0] for c in cases_rpy_deg]
+    rng = rng if rng is not None else np.random.default_rng(0)
+    n_fcl = min(fcl_sample, len(positions))
+    samples = [np.sort(rng.choice(len(positions), n_fcl, replace=False)) for _ in rotations]
+    with ThreadPoolExecutor(max_workers=max(1, threads)) as pool:
+        futures = [pool.submit(check_poses, rig, positions, R, None, chunk, frame_section, scene)
+                   for R in rotations]
+        refs = [fcl_reference(rig, positions[idx], R, frame_section) if n_fcl else {}
+                for idx, R in zip(samples, rotations)]
+        results = [f.result() for f in futures]
+    maps = []
+    for c, R, idx, verdicts, ref in zip(cases_rpy_deg, rotations, samples, results, refs):
+        fast = {k: verdicts[k][idx] for k in ("cable_cable", "cable_platform")}
+        if frame_section and n_fcl:
+            fast["frame"] = frame_contact(rig, frame_section, positions[idx], np.broadcast_to(R, (n_fcl, 3, 3)))
+        maps.append(CaseMap(tuple(float(a) for a in c), verdicts, agreement(fast, ref) if n_fcl else {}, n_fcl))
+    return maps

@@ -1,0 +1,119 @@
+"""Static equilibrium of the Pinocchio S4 model: g(q) = Σ_c J_cᵀ f_c + τ (RNEA with q̇ = q̈ = 0).
+
+Gravity from ``pin.computeGeneralizedGravity``; contact forces at the wheel–wall frames, with unknown
+magnitudes along fixed directions from the pipe geometry: driving wheel — inward wall normal (R) and
+pipe axis (traction F, uphill positive); control wheel — inward normal (R) and circumference (T). The
+omniwheels carry nothing along their rollers (driving: circumferential, control: axial). Each half's
+free-flyer rows x, y, z and pitch (body frame) give the four magnitudes; its roll and yaw rows are left
+unbalanced as in the paper, and reported. The actuated rows then give the SEA, driving and control
+torques: τ = g − Σ J_cᵀ f_c.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from pipeline.s4.model import HALVES, S4Model, configuration, pipe_placement
+
+_ROWS = (0, 1, 2, 4)      # free-flyer rows used: local force x, y, z and moment about y (pitch)
+_UNUSED = (3, 5)          # roll and yaw moments
+
+
+@dataclass(frozen=True)
+class HalfSolution:
+    """One half at one pose: contact magnitudes (N) and joint torques (N·m)."""
+
+    traction: float
+    tangential: float
+    r_drive: float
+    r_control: float
+    tau_sea: float
+    tau_drive: float
+    tau_control: float
+    unbalanced: float   # largest |roll or yaw moment| the four rows leave (N·m)
+
+
+@dataclass(frozen=True)
+class Sweep:
+    """Pinocchio statics over a list of (θ, φ) poses; arrays (n_poses, 2) with column i−1 for half i."""
+
+    theta: np.ndarray
+    phi: np.ndarray
+    traction: np.ndarray
+    tangential: np.ndarray
+    r_drive: np.ndarray
+    r_control: np.ndarray
+    tau_sea: np.ndarray
+    tau_drive: np.ndarray
+    tau_control: np.ndarray
+    unbalanced: np.ndarray
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    return v / np.linalg.norm(v)
+
+
+def _contact_directions(position: np.ndarray, pipe: pin.SE3) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(axis, inward normal, circumferential = axis × normal) in the world frame at a wall point."""
+    axis = pipe.rotation[:, 0]
+    rel = position - pipe.translation
+    radial = _unit(rel - (rel @ axis) * axis)
+    normal = -radial
+    return axis, normal, np.cross(axis, normal)
+
+
+def solve_pose(m: S4Model, q: np.ndarray, pipe: pin.SE3) -> dict[int, HalfSolution]:
+    """Contact forces and joint torques of both halves at configuration q in the pipe ``pipe``."""
+    model = m.model
+    data = model.createData()
+    g = pin.computeGeneralizedGravity(model, data, q)
+    pin.computeJointJacobians(model, data, q)
+    pin.updateFramePlacements(model, data)
+    out: dict[int, HalfSolution] = {}
+    for i in HALVES:
+        cols = []
+        for name, pick in ((f"drive_contact_{i}", (0, 1)), (f"control_contact_{i}", (1, 2))):
+            fid = m.frame(name)
+            jac = pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED)[:3]
+            dirs = _contact_directions(data.oMf[fid].translation, pipe)
+            cols += [jac.T @ dirs[k] for k in pick]
+        # columns: drive axis (F), drive normal (R_d), control normal (R_c), control circumference (T)
+        C = np.column_stack(cols)
+        v0 = model.joints[m.joint(f"half_{i}")].idx_v
+        rows = [v0 + r for r in _ROWS]
+        u = np.linalg.solve(C[rows], g[rows])
+        tau = g - C @ u
+        traction, r_d, r_c, tangential = u
+        out[i] = HalfSolution(
+            traction=float(traction), tangential=float(tangential), r_drive=float(r_d), r_control=float(r_c),
+            tau_sea=float(tau[m.velocity_index(f"sea_{i}")]),
+            tau_drive=float(tau[m.velocity_index(f"drive_{i}")]),
+            tau_control=float(tau[m.velocity_index(f"control_{i}")]),
+            unbalanced=float(np.max(np.abs(tau[[v0 + r for r in _UNUSED]]))))
+    return out
+
+
+def sweep(m: S4Model, theta: np.ndarray, phi: np.ndarray, pipe_diameter: float) -> Sweep:
+    """``solve_pose`` at each (θ_k, φ_k) (rad, equal-length arrays)."""
+    theta = np.asarray(theta, dtype=float)
+    phi = np.asarray(phi, dtype=float)
+    if theta.shape != phi.shape:
+        raise ValueError(f"theta and phi must have the same shape, got {theta.shape} and {phi.shape}")
+    fields = ("traction", "tangential", "r_drive", "r_control", "tau_sea", "tau_drive", "tau_control", "unbalanced")
+    acc = {f: np.empty((theta.size, 2)) for f in fields}
+    for k, (th, ph) in enumerate(zip(theta, phi)):
+        sol = solve_pose(m, configuration(m, float(th), float(ph), pipe_diameter), pipe_placement(float(th)))
+        for i in HALVES:
+            for f in fields:
+                acc[f][k, i - 1] = getattr(sol[i], f)
+    return Sweep(theta, phi, **acc)
+
+
+def relative_gap(value: np.ndarray, reference: np.ndarray) -> float:
+    """max |value − reference| over the sweep, relative to max |reference| (no blow-up at zero crossings)."""
+    value = np.asarray(value, dtype=float)
+    reference = np.asarray(reference, dtype=float)
+    scale = float(np.max(np.abs(reference)))
+    return float(np.max(np.abs(value - reference))) / scale if scale > 0 else float(np.max(np.abs(value)))

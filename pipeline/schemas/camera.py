@@ -1,0 +1,163 @@
+"""Camera group: the quadrotor's camera, the deck markers, the test cases and landing windows (seed Ch. 5).
+
+The meaning of every key is documented in conf/camera/pi_v2.yaml. ``ship`` receives the trajectory group's
+ship-motion preset (``/trajectory@ship`` in the defaults list) for case 2; it is checked by the trajectory
+group's own rules when the stage builds it.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from omegaconf import DictConfig
+
+from pipeline.errors import finite, in_range, non_negative, positive, require
+
+GROUP = "camera"
+DETECTORS = ("contours", "blob")
+FALLBACKS = ("none", "ippe", "sqpnp")
+RING_SPACING = 0.3826834323650898
+"""Chord between neighbouring ring markers per unit circle diameter, sin(pi/8)."""
+
+
+@dataclass
+class Look:
+    background: float = 40.0
+    foreground: float = 220.0
+    blur_sigma_px: float = 0.0
+    exposure: float = 1.0
+
+
+@dataclass
+class Case1:
+    frames: int = 100
+    roll_deg: list[float] = field(default_factory=lambda: [-20.0, 20.0])
+    pitch_deg: list[float] = field(default_factory=lambda: [-10.0, 10.0])
+    yaw_deg: list[float] = field(default_factory=lambda: [-5.0, 5.0])
+
+
+@dataclass
+class Case2:
+    frame_rate_hz: float = 10.0
+    max_frames: int = 0
+
+
+@dataclass
+class Offset:
+    frames: int = 60
+    seed: int = 11
+
+
+@dataclass
+class Hardware:
+    altitude_m: float = 0.5
+    circle_diameter_m: float = 0.1
+    marker_diameter_m: float = 0.01
+    roll_deg: float = 30.0
+    pitch_deg: float = 0.0
+    yaw_deg: float = 0.0
+    frames: int = 100
+    frame_rate_hz: float = 10.0
+    noise_std: float = 6.0
+    blur_sigma_px: float = 1.5
+    exposure: float = 0.8
+    seed: int = 5
+
+
+@dataclass
+class Landing:
+    threshold_deg: float = 5.0
+    min_duration_s: float = 0.5
+
+
+@dataclass
+class Output:
+    mcap_frames: int = 12
+    mcap_scale: float = 0.25
+    jpeg_quality: int = 80
+
+
+@dataclass
+class Schema:
+    name: str = "pi_v2"
+    altitude_m: float = 5.0
+    circle_diameter_m: float = 1.0
+    marker_diameter_m: float = 0.1
+    bow_scale: float = 1.6
+    hover_offset_m: float = 0.5
+    noise_std: float = 0.0
+    resolution: list[int] = field(default_factory=lambda: [3280, 2464])
+    focal_angles_deg: list[float] = field(default_factory=lambda: [45.4, 31.1])
+    look: Look = field(default_factory=Look)
+    detector: str = "contours"
+    downscale: int = 4
+    refine_centroids: bool = True
+    detector_compare_frames: int = 30
+    small_tilt_deg: float = 2.0
+    fallback: str = "none"
+    seed: int = 0
+    case1: Case1 = field(default_factory=Case1)
+    case2: Case2 = field(default_factory=Case2)
+    offset: Offset = field(default_factory=Offset)
+    hardware: Hardware = field(default_factory=Hardware)
+    landing: Landing = field(default_factory=Landing)
+    output: Output = field(default_factory=Output)
+    ship: Any = None
+
+
+def _count(cfg: DictConfig, key: str, lo: int) -> None:
+    node: Any = cfg
+    for part in key.split("."):
+        node = node[part]
+    require(isinstance(node, int) and not isinstance(node, bool) and node >= lo, f"{GROUP}.{key}",
+            f"must be an integer >= {lo}, got {node!r}")
+
+
+def _pair(cfg: DictConfig, key: str, positive_values: bool) -> None:
+    value = list(cfg[key])
+    require(len(value) == 2, f"{GROUP}.{key}", f"must be two numbers [horizontal, vertical], got {value!r}")
+    if positive_values:
+        require(all(isinstance(v, (int, float)) and v > 0 for v in value), f"{GROUP}.{key}",
+                f"must be positive, got {value!r}")
+
+
+def validate(cfg: DictConfig) -> None:
+    positive(cfg, GROUP, "altitude_m", "circle_diameter_m", "marker_diameter_m", "bow_scale", "small_tilt_deg")
+    non_negative(cfg, GROUP, "hover_offset_m", "noise_std")
+    _pair(cfg, "resolution", True)
+    require(all(isinstance(v, int) for v in cfg.resolution), f"{GROUP}.resolution",
+            f"must be integers (pixels), got {list(cfg.resolution)!r}")
+    _pair(cfg, "focal_angles_deg", True)
+    require(all(v < 180 for v in cfg.focal_angles_deg), f"{GROUP}.focal_angles_deg",
+            f"full focal angles must be < 180 deg, got {list(cfg.focal_angles_deg)!r}")
+    require(cfg.bow_scale > 1.2, f"{GROUP}.bow_scale", f"must be > 1.2 so that the bow marker stands out by area, got {cfg.bow_scale}")
+    require(cfg.detector in DETECTORS, f"{GROUP}.detector", f"must be one of {DETECTORS}, got {cfg.detector!r}")
+    require(cfg.fallback in FALLBACKS, f"{GROUP}.fallback", f"must be one of {FALLBACKS}, got {cfg.fallback!r}")
+    _count(cfg, "downscale", 1)
+    for key in ("seed", "offset.seed", "hardware.seed", "case2.max_frames", "output.mcap_frames"):
+        _count(cfg, key, 0)
+    for key in ("case1.frames", "offset.frames", "hardware.frames", "detector_compare_frames"):
+        _count(cfg, key, 1)
+    for key in ("roll_deg", "pitch_deg", "yaw_deg"):
+        rng = list(cfg.case1[key])
+        require(len(rng) == 2 and all(isinstance(v, (int, float)) for v in rng), f"{GROUP}.case1.{key}",
+                f"must be [start, end] in degrees, got {rng!r}")
+    positive(cfg, GROUP, "case2.frame_rate_hz", "hardware.altitude_m", "hardware.circle_diameter_m",
+             "hardware.marker_diameter_m", "hardware.frame_rate_hz", "hardware.exposure", "look.exposure",
+             "landing.threshold_deg", "output.mcap_scale")
+    non_negative(cfg, GROUP, "hardware.noise_std", "hardware.blur_sigma_px", "look.blur_sigma_px",
+                 "landing.min_duration_s")
+    finite(cfg, GROUP, "hardware.roll_deg", "hardware.pitch_deg", "hardware.yaw_deg")
+    in_range(cfg, GROUP, "look.background", 0.0, 255.0)
+    in_range(cfg, GROUP, "look.foreground", 0.0, 255.0)
+    require(cfg.look.foreground > cfg.look.background + 20, f"{GROUP}.look.foreground",
+            "markers must be brighter than the deck by > 20 grey levels")
+    in_range(cfg, GROUP, "output.mcap_scale", 0.01, 1.0)
+    for key, circle, marker in (("marker_diameter_m", cfg.circle_diameter_m, cfg.marker_diameter_m),
+                                ("hardware.marker_diameter_m", cfg.hardware.circle_diameter_m,
+                                 cfg.hardware.marker_diameter_m)):
+        chord = circle * RING_SPACING
+        require(marker * cfg.bow_scale < chord, f"{GROUP}.{key}",
+                f"markers overlap: {key.split('.')[-1]} * bow_scale must be < {chord:.4g} m (the ring spacing)")
+    require(cfg.ship is None or "kind" in cfg.ship, f"{GROUP}.ship",
+            "must be a trajectory preset (defaults: /trajectory@ship: perry_ss6_paper)")

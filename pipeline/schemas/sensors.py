@@ -1,0 +1,174 @@
+"""Sensors group: the hardware twin (motors, cables, load cells, radio, PID) and the tension fusion (seed §4.2, §8.1).
+
+The meaning and source of every key is documented in conf/sensors/hardware.yaml. Contract keys used by other
+tools: ``sensors.update_hz`` (desired-tension update rate, 1 or 10 Hz in the seed) and ``sensors.feedback``
+(``loadcell`` | ``fused``).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from omegaconf import DictConfig
+
+from pipeline.errors import finite, non_negative, positive, require
+
+GROUP = "sensors"
+FEEDBACKS = ("loadcell", "fused")
+SOURCES = ("model", "twin")
+FEEDFORWARDS = ("kinematic", "none")
+NOISE_UNITS = ("kgf", "N")
+FITS = ("plain", "robust")
+PID_MODES = ("simc", "fixed")
+FILTERS = ("per_cable", "joint")
+
+
+@dataclass
+class Motor:
+    stall_torque_nm: float = 4.81
+    no_load_speed_rpm: float = 68.0
+    stall_current_a: float = 3.0
+    supply_voltage_v: float = 24.0
+    gear_ratio: float = 150.0
+    encoder_cpr: float = 64.0
+    rotor_inertia_kgm2: float = 1.5e-6
+    roller_radius_m: float = 0.01
+    deadband_v: float = 0.5
+
+
+@dataclass
+class Cable:
+    series_compliance_m_per_n: float = 1.0e-4
+    damping_n_s_per_m: float = 5.0
+    homing_error_m: float = 1.0e-4
+    stiffness_error: float = 0.03
+
+
+@dataclass
+class LoadCell:
+    rate_hz: float = 10.0
+    latency_s: float = 0.03
+    noise_sigma: list[float] = field(default_factory=lambda: [0.0132, 0.0163, 0.0214, 0.0119, 0.0149, 0.0158,
+                                                              0.0150, 0.0130])
+    noise_unit: str = "kgf"
+    sensor_ids: list[int] = field(default_factory=lambda: [1, 2, 3, 4, 5, 6, 7, 8])
+    fit: str = "robust"
+    lowpass_hz: float = 2.0
+
+
+@dataclass
+class Pid:
+    mode: str = "simc"
+    tau_c_factor: float = 1.0
+    kp: float = 0.15
+    ki: float = 0.3
+    kd: float = 0.0
+    derivative_filter_s: float = 0.05
+    limit_v: float = 24.0
+    reset_on_update: bool = False
+
+
+@dataclass
+class Fusion:
+    filter: str = "per_cable"
+    process_voltage_v: float = 2.0
+    offset_walk_n_per_sqrt_s: float = 0.2
+    encoder_model_std_n: float = 0.01
+    complementary_hz: float = 0.3
+    fk_hz: float = 10.0
+
+
+@dataclass
+class Dropouts:
+    packet_loss: float = 0.02
+    nan_prob: float = 0.01
+    encoder_loss: float = 0.0
+    outage_start_s: float = 6.0
+    outage_s: float = 0.5
+
+
+@dataclass
+class Schema:
+    name: str = "hardware"
+    update_hz: float = 10.0
+    feedback: str = "loadcell"
+    desired_source: str = "model"
+    feedforward: str = "kinematic"
+    loop_hz: float = 100.0
+    sim_dt_s: float = 0.0005
+    seed: int = 0
+    ablation: bool = True
+    motor: Motor = field(default_factory=Motor)
+    cable: Cable = field(default_factory=Cable)
+    loadcell: LoadCell = field(default_factory=LoadCell)
+    pid: Pid = field(default_factory=Pid)
+    fusion: Fusion = field(default_factory=Fusion)
+    dropouts: Dropouts = field(default_factory=Dropouts)
+
+
+def _one_of(cfg: DictConfig, key: str, options: tuple[str, ...]) -> None:
+    value = cfg
+    for part in key.split("."):
+        value = value[part]
+    require(value in options, f"sensors.{key}", f"must be one of {', '.join(options)}; got {value!r}")
+
+
+def _divides(cfg: DictConfig, key: str, rate: float, loop: float) -> None:
+    ratio = loop / rate
+    require(abs(ratio - round(ratio)) < 1e-9 and round(ratio) >= 1, f"sensors.{key}",
+            f"must divide sensors.loop_hz = {loop:g} Hz (e.g. 1, 10 or {loop:g}); got {rate:g}")
+
+
+def _probability(cfg: DictConfig, key: str) -> None:
+    finite(cfg, GROUP, key)
+    value = cfg
+    for part in key.split("."):
+        value = value[part]
+    require(0.0 <= value < 1.0, f"sensors.{key}", f"must be a probability in [0, 1); got {value!r}")
+
+
+def validate(cfg: DictConfig) -> None:
+    """Positive rates, noise, stiffness and motor data; rates dividing the loop; known switches; probabilities."""
+    require(bool(cfg.name), "sensors.name", "must name the sensor set, e.g. hardware")
+    for key, options in (("feedback", FEEDBACKS), ("desired_source", SOURCES), ("feedforward", FEEDFORWARDS),
+                         ("loadcell.noise_unit", NOISE_UNITS), ("loadcell.fit", FITS), ("pid.mode", PID_MODES),
+                         ("fusion.filter", FILTERS)):
+        _one_of(cfg, key, options)
+    positive(cfg, GROUP, "update_hz", "loop_hz", "sim_dt_s", "loadcell.rate_hz", "loadcell.lowpass_hz",
+             "fusion.fk_hz", "fusion.process_voltage_v", "fusion.offset_walk_n_per_sqrt_s",
+             "fusion.encoder_model_std_n", "fusion.complementary_hz", "pid.tau_c_factor",
+             "pid.derivative_filter_s", "pid.limit_v",
+             *(f"motor.{k}" for k in ("stall_torque_nm", "no_load_speed_rpm", "stall_current_a", "supply_voltage_v",
+                                      "gear_ratio", "encoder_cpr", "rotor_inertia_kgm2", "roller_radius_m")))
+    non_negative(cfg, GROUP, "loadcell.latency_s", "motor.deadband_v", "cable.series_compliance_m_per_n",
+                 "cable.damping_n_s_per_m", "cable.homing_error_m", "cable.stiffness_error", "pid.kp", "pid.ki",
+                 "pid.kd", "dropouts.outage_start_s", "dropouts.outage_s")
+    require(isinstance(cfg.seed, int) and not isinstance(cfg.seed, bool), "sensors.seed",
+            f"must be an integer; got {cfg.seed!r}")
+    for key in ("ablation", "pid.reset_on_update"):
+        node = cfg
+        for part in key.split("."):
+            node = node[part]
+        require(isinstance(node, bool), f"sensors.{key}", f"must be true or false; got {node!r}")
+    for key in ("packet_loss", "nan_prob", "encoder_loss"):
+        _probability(cfg, f"dropouts.{key}")
+    loop = float(cfg.loop_hz)
+    for key, rate in (("update_hz", cfg.update_hz), ("loadcell.rate_hz", cfg.loadcell.rate_hz),
+                      ("fusion.fk_hz", cfg.fusion.fk_hz)):
+        _divides(cfg, key, float(rate), loop)
+    require(abs(loop / 10.0 - round(loop / 10.0)) < 1e-9, "sensors.loop_hz",
+            f"must be a multiple of 10 Hz so that the seed's 1 Hz and 10 Hz tests can run; got {loop:g}")
+    ratio = 1.0 / (loop * cfg.sim_dt_s)
+    require(abs(ratio - round(ratio)) < 1e-9 and round(ratio) >= 1, "sensors.sim_dt_s",
+            f"must divide the control tick 1/sensors.loop_hz = {1.0 / loop:g} s; got {cfg.sim_dt_s}")
+    require(cfg.motor.deadband_v < cfg.motor.supply_voltage_v, "sensors.motor.deadband_v",
+            f"must be below sensors.motor.supply_voltage_v ({cfg.motor.supply_voltage_v}); got {cfg.motor.deadband_v}")
+    require(cfg.loadcell.latency_s < 1.0, "sensors.loadcell.latency_s",
+            f"must be below 1 s (the radio latency, not a gap); got {cfg.loadcell.latency_s}")
+    sigma = list(cfg.loadcell.noise_sigma)
+    require(len(sigma) == 8, "sensors.loadcell.noise_sigma", f"needs one value per cable (8); got {len(sigma)}")
+    for i, v in enumerate(sigma):
+        require(isinstance(v, (int, float)) and not isinstance(v, bool) and v == v and 0 < v < float("inf"),
+                f"sensors.loadcell.noise_sigma[{i}]", f"must be a finite number > 0; got {v!r}")
+    ids = list(cfg.loadcell.sensor_ids)
+    require(len(ids) == 8 and len(set(ids)) == 8 and all(isinstance(i, int) for i in ids), "sensors.loadcell.sensor_ids",
+            f"needs 8 distinct calibration sensor ids, one per cable in cable order; got {ids}")

@@ -1,0 +1,65 @@
+"""Workspace group: the feasible-workspace map of seed Ch. 3 (grid, Table 3.1 rotation cases, FCL check)."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from omegaconf import DictConfig, ListConfig
+
+from pipeline.artifacts import ROOT
+from pipeline.errors import non_negative, positive, require
+
+GROUP = "workspace"
+
+TABLE_3_1 = [[0.0, 0.0, 0.0], [0.0, 0.0, 2.0], [0.0, 5.0, 0.0], [0.0, 5.0, 2.0],
+             [30.0, 0.0, 0.0], [30.0, 0.0, 2.0], [30.0, 5.0, 0.0], [30.0, 5.0, 2.0]]
+
+
+@dataclass
+class Mesh:
+    path: str = ""                   # mesh file trimesh can read (STL, OBJ, PLY, ...); relative to the project root
+    on_platform: bool = True         # True: carried by the platform (body frame, e.g. a payload); False: world
+    offset_m: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])  # added after scaling
+    scale: float = 1.0               # mesh units -> m
+
+
+@dataclass
+class Schema:
+    grid_step_m: float = 0.01        # spacing of the platform-centre grid
+    grid: str = "cells"              # cells: cell centres (volume fractions); nodes: grid nodes incl. faces
+    # [roll, pitch, yaw] deg per case (typed loosely: OmegaConf rejects ints in a nested float list; validate checks)
+    cases: list[Any] = field(default_factory=lambda: [list(c) for c in TABLE_3_1])
+    fcl_sample: int = 2000           # random grid poses per case checked against FCL
+    seed: int = 0                    # draws the FCL sample
+    frame_member_m: float = 0.02     # side of the square frame members (0: no members)
+    meshes: list[Mesh] = field(default_factory=list)   # extra collision meshes (payload, ...)
+    trends_grid_step_m: float = 0.02  # grid for the +-50 % design variants of the trend check (0: off)
+    threads: int = 2
+    chunk: int = 16384               # poses per vectorised block (memory ~ 4 kB per pose)
+    mcap_points_max: int = 20000     # feasible points of case 1 drawn as cubes in the MCAP (subsampled)
+    figure_points_max: int = 15000   # points per 3-D scatter figure (subsampled)
+
+
+def validate(cfg: DictConfig) -> None:
+    """Meaning of the workspace subtree. (grid_step_m vs the frame size is checked by the stage.)"""
+    positive(cfg, GROUP, "grid_step_m")
+    require(cfg.grid in ("cells", "nodes"), "workspace.grid", f"must be 'cells' or 'nodes', got {cfg.grid!r}")
+    non_negative(cfg, GROUP, "frame_member_m", "trends_grid_step_m")
+    require(isinstance(cfg.cases, ListConfig) and len(cfg.cases) > 0, "workspace.cases",
+            "must be a non-empty list of [roll, pitch, yaw] in degrees")
+    for i, case in enumerate(cfg.cases):
+        ok = (isinstance(case, ListConfig) and len(case) == 3
+              and all(isinstance(a, (int, float)) and not isinstance(a, bool) and math.isfinite(a) for a in case))
+        require(ok, f"workspace.cases.{i}", f"must be three numbers [roll, pitch, yaw] in degrees, got {case}")
+    for key in ("fcl_sample", "threads", "chunk", "mcap_points_max", "figure_points_max", "seed"):
+        value = cfg[key]
+        require(isinstance(value, int) and value >= (1 if key in ("threads", "chunk") else 0),
+                f"workspace.{key}", f"must be an integer >= {1 if key in ('threads', 'chunk') else 0}, got {value!r}")
+    for i, mesh in enumerate(cfg.meshes):
+        path = Path(mesh.path) if Path(mesh.path).is_absolute() else ROOT / mesh.path
+        require(bool(mesh.path) and path.is_file(), f"workspace.meshes.{i}.path",
+                f"mesh file {mesh.path!r} does not exist; give an STL/OBJ/PLY path relative to the project root")
+        positive(mesh, f"workspace.meshes.{i}", "scale")
+        require(len(mesh.offset_m) == 3, f"workspace.meshes.{i}.offset_m", "must be three numbers [x, y, z] in m")

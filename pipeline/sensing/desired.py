@@ -1,0 +1,59 @@
+"""Where the hardware's desired tensions come from (seed §4.2.3, Fig. 4.12a).
+
+``model``: the CLF-QP drives the rigid-body model along the reference (control/simulate.py, the same
+code as the control stage); its tension profile is what the hardware is sent, sampled at the update
+rate — the seed's procedure: its hardware had no online state estimate, only motion capture afterwards.
+``twin``: the CLF-QP is stepped at the update rate on the twin's own (true) platform state — the
+real-time feedback the seed's future work (§8.1) asks for.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+
+from pipeline.control.base import TensionController
+from pipeline.control.plant import Plant
+from pipeline.control.simulate import Reference, SimResult, simulate
+
+SOURCES = ("model", "twin")
+
+
+class DesiredTensions(Protocol):
+    failures: int
+
+    def __call__(self, t: float, x: np.ndarray, ref: np.ndarray) -> np.ndarray: ...
+
+
+@dataclass
+class ModelProfile:
+    """Zero-order-hold lookup of a model run's tensions: τ_d(t) = τ_k for t_k ≤ t < t_{k+1}."""
+
+    t: np.ndarray
+    tau: np.ndarray
+    failures: int = 0
+
+    def __call__(self, t: float, x: np.ndarray, ref: np.ndarray) -> np.ndarray:
+        k = int(np.searchsorted(self.t, t + 1e-9, side="right")) - 1
+        return self.tau[max(k, 0)].copy()
+
+
+@dataclass
+class TwinFeedback:
+    """The controller stepped on the twin's state: τ_d = controller.step(t, x, ref)."""
+
+    controller: TensionController
+
+    @property
+    def failures(self) -> int:
+        return int(self.controller.failures)
+
+    def __call__(self, t: float, x: np.ndarray, ref: np.ndarray) -> np.ndarray:
+        return self.controller.step(t, x, ref)
+
+
+def model_profile(plant: Plant, controller: TensionController, t: np.ndarray, ref: np.ndarray) -> tuple[ModelProfile, SimResult]:
+    """Run the controller on the rigid model along ``ref`` (N,18, absolute) and keep its tension profile."""
+    run = simulate(plant, controller, Reference(t, ref[:, :6], ref[:, 6:12], ref[:, 12:18]))
+    return ModelProfile(run.t[run.idx], run.tau, int((~run.ok).sum())), run

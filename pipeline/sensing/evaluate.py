@@ -1,0 +1,92 @@
+"""Scores of a twin run: estimator and tracking RMSE (seed §4.2.4), platform-state RMSE, gaps, NIS consistency.
+
+RMSE over every tick and every cable of a group; NRMSE = RMSE / (max − min of the reference), the seed's
+normaliser (Table 4.2, §4.2.4). Tension tracking compares the true cable tension with the desired tension
+in force at that tick; the seed's own number compares the *measured* tension, which ``measured_tracking``
+reproduces on the load-cell samples that arrived.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from pipeline.motion.trajectory import DOFS
+from pipeline.sensing.kalman import nis_bounds
+from pipeline.sensing.twin import TwinResult
+
+STATE_KEYS = ("surge_m", "sway_m", "heave_m", "roll_deg", "pitch_deg", "yaw_deg")
+
+
+def rmse(a: np.ndarray, b: np.ndarray) -> float:
+    """√mean((a − b)²) over every finite pair; NaN if there is none."""
+    d = np.asarray(a, dtype=float) - np.asarray(b, dtype=float)
+    d = d[np.isfinite(d)]
+    return float(np.sqrt(np.mean(d**2))) if d.size else float("nan")
+
+
+def group_scores(value: np.ndarray, reference: np.ndarray, upper: np.ndarray) -> dict[str, dict[str, float]]:
+    """{"rmse_n": {lower, upper}, "nrmse_pct": {lower, upper}} of value vs reference (K,8)."""
+    out: dict[str, dict[str, float]] = {"rmse_n": {}, "nrmse_pct": {}}
+    for name, cols in (("lower", ~upper), ("upper", upper)):
+        r = rmse(value[:, cols], reference[:, cols])
+        span = float(np.nanmax(reference[:, cols]) - np.nanmin(reference[:, cols]))
+        out["rmse_n"][name] = r
+        out["nrmse_pct"][name] = 100.0 * r / span if span > 0 else float("nan")
+    return out
+
+
+def measured_tracking(res: TwinResult, upper: np.ndarray) -> dict[str, dict[str, float]]:
+    """Load-cell samples (at their sample time) against the desired tension then in force."""
+    got = np.isfinite(res.arrival_t)
+    idx = np.clip(np.searchsorted(res.t, res.sample_t[got] - 1e-9), 0, len(res.t) - 1)
+    return group_scores(res.samples[got], res.desired[idx], upper)
+
+
+def state_scores(res: TwinResult) -> dict[str, dict[str, float]]:
+    """{"rmse": {surge_m … yaw_deg}, "nrmse_pct": {…}} of the true platform pose against the reference."""
+    err = res.pose - res.pose_ref
+    err[:, 3:] = np.angle(np.exp(1j * err[:, 3:]))
+    span = np.ptp(res.pose_ref, axis=0)
+    r = np.sqrt(np.mean(err**2, axis=0))
+    scale = np.r_[1.0, 1.0, 1.0, np.degrees(1.0), np.degrees(1.0), np.degrees(1.0)]
+    return {"rmse": {k: float(v * s) for k, v, s in zip(STATE_KEYS, r, scale)},
+            "nrmse_pct": {dof: float(100 * v / w) if w > 0 else float("nan") for dof, v, w in zip(DOFS, r, span)}}
+
+
+def fk_pose_scores(res: TwinResult) -> dict[str, float]:
+    """RMSE of the encoder (FK + elastic) pose estimate against the true pose, mm and degrees."""
+    err = res.pose_fk - res.pose
+    r = np.sqrt(np.mean(err**2, axis=0))
+    keys = ("surge_mm", "sway_mm", "heave_mm", "roll_deg", "pitch_deg", "yaw_deg")
+    scale = np.r_[1e3, 1e3, 1e3, np.degrees(1.0), np.degrees(1.0), np.degrees(1.0)]
+    return {k: float(v * s) for k, v, s in zip(keys, r, scale)}
+
+
+def gaps(res: TwinResult) -> dict[str, float | int]:
+    """Load-cell samples that never arrived or arrived NaN: counts per cable, runs, longest gap (s)."""
+    missing = ~np.isfinite(res.samples)                       # (S,8): lost packets are NaN rows too
+    lost = ~np.isfinite(res.arrival_t)
+    period = float(np.median(np.diff(res.sample_t))) if len(res.sample_t) > 1 else 0.0
+    runs, longest = 0, 0
+    for col in missing.T:
+        edges = np.diff(np.r_[0, col.astype(int), 0])
+        starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
+        runs += len(starts)
+        longest = max(longest, int(np.max(ends - starts)) if len(starts) else 0)
+    return {"samples": int(missing.shape[0]), "packets_lost": int(lost.sum()),
+            "nan_values": int((missing & ~lost[:, None]).sum()), "missing_values": int(missing.sum()),
+            "missing_per_cable": missing.sum(axis=0).astype(int).tolist(), "gap_runs": runs,
+            "longest_gap_s": longest * period, "encoder_ticks_lost": int((~res.encoder_ok).sum())}
+
+
+def nis_share(nis: np.ndarray, dof: np.ndarray, level: float = 0.95) -> dict[str, float | int]:
+    """Share of filter steps (with at least one measurement) whose NIS lies within its chi-square bounds."""
+    nis, dof = np.asarray(nis, dtype=float), np.asarray(dof)
+    used = dof > 0
+    lo, hi = nis_bounds(np.where(used, dof, 0), level)
+    inside = (nis >= lo) & (nis <= hi) & used
+    n = int(used.sum())
+    return {"steps": n, "coasting_steps": int((~used).sum()),
+            "within_share": float(inside.sum() / n) if n else float("nan"),
+            "below_share": float(((nis < lo) & used).sum() / n) if n else float("nan"),
+            "above_share": float(((nis > hi) & used).sum() / n) if n else float("nan"),
+            "mean_nis_per_dof": float(np.mean(nis[used] / dof[used])) if n else float("nan")}

@@ -1,0 +1,98 @@
+"""Platform pose and cable tensions from the encoders: forward kinematics (1.2) plus the cables' elasticity.
+
+The encoders give the unstretched lengths L_u (8,). The rig's forward kinematics finds the pose q₀ whose
+eq. (1.1) lengths best match them; with 8 cables and 6 DOF that fit leaves the stretches L(q₀) − L_u only
+in the 2-D complement of the range of ∂L/∂q — it cannot see the part of the tension that carries the load.
+The platform actually sits where the elastic tensions τ = K (L(q) − L_u), K = diag(k), balance the wrench
+w = M q̈ + C q̇ + G the cables must supply (eq. (1.4)–(1.6), corrected):
+
+    F(q) = J(q) K (L(q) − L_u) − w = 0,      ∂L/∂q = −Jᵀ blkdiag(I, E(η)),
+
+solved by Newton from q₀ with the Jacobian J K ∂L/∂q (the geometric-stiffness term τ ∂J/∂q is dropped:
+it is τ/L ≈ 30 N/m against k ≈ 10⁴ N/m). The encoder-derived tension is then τ_e = K (L(q̂) − L_u) —
+the IK length of the estimated pose against the encoder length, times the stiffness (seed §4.3, §8.1).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from pipeline.rig.dynamics import euler_rate_matrix
+from pipeline.rig.geometry import Rig
+from pipeline.rig.kinematics import cable_lengths, forward_kinematics, rotation_rpy, structure_matrix
+
+
+@dataclass(frozen=True)
+class EncoderEstimate:
+    """Pose estimate (p (3,) world, rpy (3,)), encoder-derived tensions (8,), and whether FK converged."""
+
+    p: np.ndarray
+    rpy: np.ndarray
+    tension: np.ndarray
+    ok: bool
+
+    @property
+    def pose(self) -> np.ndarray:
+        return np.r_[self.p, self.rpy]
+
+
+def length_jacobian(rig: Rig, p: np.ndarray, rpy: np.ndarray) -> np.ndarray:
+    """∂L/∂q (8,6) at q = [p, rpy]: −Jᵀ blkdiag(I, E(rpy))."""
+    J = structure_matrix(rig, p, rotation_rpy(rpy))[0]
+    T = np.eye(6)
+    T[3:, 3:] = euler_rate_matrix(rpy)[0]
+    return -J.T @ T
+
+
+def elastic_projector(rig: Rig, pose: np.ndarray, k: np.ndarray) -> np.ndarray:
+    """Π (8,8) = I − A (J K A)⁻¹ J K: a length perturbation n changes the tensions by K Π n once the platform
+    has settled (A = ∂L/∂q). diag(K Π) is each cable's stiffness with the platform free to yield."""
+    K = np.diag(np.asarray(k, dtype=float))
+    J = structure_matrix(rig, pose[:3], rotation_rpy(pose[3:]))[0]
+    A = length_jacobian(rig, pose[:3], pose[3:])
+    return np.eye(8) - A @ np.linalg.solve(J @ K @ A, J @ K)
+
+
+def elastic_equilibrium(rig: Rig, lengths_u: np.ndarray, k: np.ndarray, wrench: np.ndarray,
+                        p: np.ndarray, rpy: np.ndarray, iterations: int = 3) -> tuple[np.ndarray, np.ndarray]:
+    """Newton iterations on F(q) = J K (L(q) − L_u) − w from (p, rpy); returns (q (6,), τ (8,))."""
+    q = np.r_[p, rpy].astype(float)
+    K = np.asarray(k, dtype=float)
+    for _ in range(iterations):
+        R = rotation_rpy(q[3:])
+        J = structure_matrix(rig, q[:3], R)[0]
+        tau = K * (cable_lengths(rig, q[:3], R)[0] - lengths_u)
+        A = length_jacobian(rig, q[:3], q[3:])
+        q = q + np.linalg.solve(J @ (K[:, None] * A), -(J @ tau - wrench))
+    R = rotation_rpy(q[3:])
+    return q, K * (cable_lengths(rig, q[:3], R)[0] - lengths_u)
+
+
+FK_GRAD_TOL = 1e-9
+"""Gradient tolerance for the rig's FK on encoder lengths: quantised lengths are inconsistent at the µm level."""
+FK_MAX_RESIDUAL = 0.01
+"""Largest length mismatch accepted (m): the unstretched lengths differ from eq. (1.1) by the stretch (~1 mm)."""
+
+
+def encoder_estimate(rig: Rig, lengths_u: np.ndarray, k: np.ndarray, wrench: np.ndarray,
+                     guess_p: np.ndarray, guess_rpy: np.ndarray, use_fk: bool = True) -> EncoderEstimate:
+    """FK pose from the encoder lengths (warm-started at the guess), corrected to elastic equilibrium.
+
+    ``use_fk`` False skips the rig's FK and starts the Newton correction at the guess (a previous
+    estimate a tick ago is close enough for it). If the FK does not converge the guess is kept (``ok``
+    False), so a caller coasts instead of crashing.
+    """
+    lengths_u = np.asarray(lengths_u, dtype=float)
+    p0, rpy0, ok = np.asarray(guess_p, dtype=float), np.asarray(guess_rpy, dtype=float), True
+    if use_fk:
+        try:
+            p0, rpy0 = forward_kinematics(rig, lengths_u, guess_p, guess_rpy, grad_tol=FK_GRAD_TOL,
+                                            max_residual=FK_MAX_RESIDUAL)
+        except ValueError:
+            ok = False
+    q, tau = elastic_equilibrium(rig, lengths_u, k, wrench, p0, rpy0)
+    if not np.all(np.isfinite(q)):
+        q, ok = np.r_[guess_p, guess_rpy], False
+        tau = np.full(8, np.nan)
+    return EncoderEstimate(q[:3], q[3:], tau, ok)

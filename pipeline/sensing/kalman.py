@@ -1,0 +1,206 @@
+"""Kalman fusion of load-cell and encoder-derived tension (seed §4.3, §8.1), with filterpy.
+
+State per cable x = [τ, τ̇, b]: the tension, its rate and the bias b of the encoder-derived tension
+(homing error of the cable length times the stiffness, plus the stiffness error). Constant-rate model
+
+    τ_{k+1} = τ_k + Δt τ̇_k,   τ̇_{k+1} = τ̇_k + w_a,   b_{k+1} = b_k + w_b,
+
+w_a white with the tension acceleration the motor model can produce for a typical command change
+(σ_a = k r T_s ΔV / (J V_s), :func:`motor_accel_std`), w_b a random walk. Measurements:
+
+    encoder  z_e = τ + b + v_e                  (every tick),
+    load cell z_l = τ(t − d) + v_l ≈ τ − d τ̇ + v_l   (on arrival, d the radio latency).
+
+Gaps: a NaN or missing measurement is simply not used; the filter coasts on prediction and the step's
+NIS has fewer degrees of freedom (zero when both are missing). The NIS of a step is the sum of the
+sequential scalar updates' NIS, equal to the joint NIS for independent measurement noise.
+
+``PerCableKalman`` runs eight 3-state filters (``filterpy.kalman.KalmanFilter``); ``JointKalman`` one
+24-state filter whose encoder measurement noise is the full 8×8 covariance of the encoder-derived
+tensions (the elastic-equilibrium solve correlates them, :func:`encoder_tension_covariance`).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from filterpy.common import Q_discrete_white_noise
+from filterpy.kalman import KalmanFilter
+from filterpy.kalman import predict as kf_predict
+from filterpy.kalman import update as kf_update
+from scipy.stats import chi2
+
+from pipeline.rig.geometry import Rig
+from pipeline.sensing.fk_estimate import elastic_projector
+from pipeline.sensing.motor import GearMotor
+
+
+@dataclass(frozen=True)
+class KalmanParams:
+    """Filter tuning (SI). Arrays are per cable (8,)."""
+
+    dt: float
+    accel_std: np.ndarray        # σ_a, N/s²
+    offset_walk: float           # σ_b growth, N/√s
+    encoder_std: np.ndarray      # σ_e, N
+    loadcell_std: np.ndarray     # σ_l, N
+    latency_s: float
+    initial_std: tuple[float, float, float] = (1.0, 1.0, 1.0)   # τ (N), τ̇ (N/s), b (N)
+
+    def __post_init__(self) -> None:
+        if not self.dt > 0:
+            raise ValueError(f"KalmanParams.dt: must be > 0, got {self.dt}")
+        for name in ("accel_std", "encoder_std", "loadcell_std"):
+            v = np.asarray(getattr(self, name), dtype=float)
+            if v.shape != (8,) or not np.all(np.isfinite(v)) or np.any(v <= 0):
+                raise ValueError(f"KalmanParams.{name}: need 8 finite values > 0, got {v}")
+        if not (self.offset_walk > 0 and self.latency_s >= 0):
+            raise ValueError(f"KalmanParams: offset_walk must be > 0 and latency_s >= 0, got "
+                             f"{self.offset_walk}, {self.latency_s}")
+
+
+def motor_accel_std(motor: GearMotor, k: np.ndarray, volts: float) -> np.ndarray:
+    """σ_a = k r (T_s/V_s) ΔV / J: the tension acceleration a command change ΔV = ``volts`` produces."""
+    return np.asarray(k, dtype=float) * motor.roller_radius * motor.torque_per_volt * volts / motor.inertia
+
+
+def encoder_tension_covariance(rig: Rig, pose: np.ndarray, k: np.ndarray, length_var: np.ndarray) -> np.ndarray:
+    """Covariance (8,8) of τ_e from independent length errors of variance ``length_var`` (8,) (m²).
+
+    Linearising the elastic-equilibrium solve: τ_e − τ = −K Π n, Π = I − A (J K A)⁻¹ J K, A = ∂L/∂q.
+    """
+    G = np.asarray(k, dtype=float)[:, None] * elastic_projector(rig, pose, k)
+    return G @ np.diag(length_var) @ G.T
+
+
+def nis_bounds(dof: np.ndarray, level: float = 0.95) -> tuple[np.ndarray, np.ndarray]:
+    """Two-sided chi-square bounds of the NIS for ``dof`` degrees of freedom (NaN where dof = 0)."""
+    dof = np.asarray(dof, dtype=float)
+    safe = np.where(dof > 0, dof, 1.0)
+    lo = chi2.ppf((1.0 - level) / 2.0, safe)
+    hi = chi2.ppf(1.0 - (1.0 - level) / 2.0, safe)
+    return np.where(dof > 0, lo, np.nan), np.where(dof > 0, hi, np.nan)
+
+
+def _transition(dt: float) -> np.ndarray:
+    return np.array([[1.0, dt, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
+
+
+def _process_noise(dt: float, accel_std: float, offset_walk: float) -> np.ndarray:
+    Q = np.zeros((3, 3))
+    Q[:2, :2] = Q_discrete_white_noise(2, dt, accel_std**2)
+    Q[2, 2] = offset_walk**2 * dt
+    return Q
+
+
+class PerCableKalman:
+    """Eight independent filters over [τ, τ̇, b] (see module docstring)."""
+
+    def __init__(self, params: KalmanParams, tau0: np.ndarray, offset0: np.ndarray | None = None) -> None:
+        self.params = params
+        self.h_enc = np.array([[1.0, 0.0, 1.0]])
+        self.h_lc = np.array([[1.0, -params.latency_s, 0.0]])
+        offset0 = np.zeros(8) if offset0 is None else np.asarray(offset0, dtype=float)
+        self.filters = []
+        for i in range(8):
+            f = KalmanFilter(dim_x=3, dim_z=1)
+            f.x = np.array([[tau0[i]], [0.0], [offset0[i]]])
+            f.P = np.diag(np.square(params.initial_std))
+            f.F = _transition(params.dt)
+            f.Q = _process_noise(params.dt, float(params.accel_std[i]), params.offset_walk)
+            self.filters.append(f)
+
+    @property
+    def tension(self) -> np.ndarray:
+        return np.array([f.x[0, 0] for f in self.filters])
+
+    @property
+    def offset(self) -> np.ndarray:
+        return np.array([f.x[2, 0] for f in self.filters])
+
+    @property
+    def tension_std(self) -> np.ndarray:
+        return np.sqrt([f.P[0, 0] for f in self.filters])
+
+    def step(self, z_enc: np.ndarray | None, z_lc: np.ndarray | None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Predict one tick, then fold in the finite measurements; returns (τ̂ (8,), NIS (8,), dof (8,))."""
+        nis, dof = np.zeros(8), np.zeros(8, dtype=int)
+        p = self.params
+        for i, f in enumerate(self.filters):
+            f.predict()
+            for z, H, std in ((z_enc, self.h_enc, p.encoder_std), (z_lc, self.h_lc, p.loadcell_std)):
+                if z is None or not np.isfinite(z[i]):
+                    continue
+                f.update(np.array([[z[i]]]), R=np.array([[std[i] ** 2]]), H=H)
+                nis[i] += float(f.y[0, 0] ** 2 * f.SI[0, 0])
+                dof[i] += 1
+        return self.tension, np.where(dof > 0, nis, np.nan), dof
+
+
+class JointKalman:
+    """One 24-state filter over all cables, x = [τ (8), τ̇ (8), δ (8)], δ the cable-length errors (m).
+
+    The elastic-equilibrium solve maps a length error δ into the encoder tensions as G(q) δ with
+    G = −K Π(q) (fk_estimate.elastic_projector): the bias is confined to null(J) and known in shape, so
+    the encoder is trusted fully in the 6 directions that carry the wrench and the load cells only have
+    to pin the 2 internal-force directions. Encoder noise: the full covariance ``encoder_cov`` (8,8);
+    δ is a random walk of σ = ``length_walk`` (m/√s), starting at ``length_std`` (m).
+    """
+
+    def __init__(self, params: KalmanParams, tau0: np.ndarray, encoder_cov: np.ndarray, bias_map: np.ndarray,
+                 offset0: np.ndarray, length_std: float, length_walk: float) -> None:
+        self.params = params
+        dt = params.dt
+        I8, Z8 = np.eye(8), np.zeros((8, 8))
+        self.F = np.block([[I8, dt * I8, Z8], [Z8, I8, Z8], [Z8, Z8, I8]])
+        qa = np.square(params.accel_std)
+        self.Q = np.zeros((24, 24))
+        self.Q[:8, :8] = np.diag(qa * dt**4 / 4)
+        self.Q[:8, 8:16] = self.Q[8:16, :8] = np.diag(qa * dt**3 / 2)
+        self.Q[8:16, 8:16] = np.diag(qa * dt**2)
+        self.Q[16:, 16:] = length_walk**2 * dt * I8
+        self.H_lc = np.hstack([I8, -params.latency_s * I8, Z8])
+        self.R_enc = np.asarray(encoder_cov, dtype=float)
+        self.G = np.asarray(bias_map, dtype=float)
+        delta0 = np.linalg.lstsq(self.G, np.asarray(offset0, dtype=float), rcond=1e-9)[0]
+        self.x = np.r_[tau0, np.zeros(8), delta0]
+        s_tau, s_rate, _ = params.initial_std
+        self.P = np.diag(np.r_[np.full(8, s_tau**2), np.full(8, s_rate**2), np.full(8, length_std**2)])
+
+    @property
+    def tension(self) -> np.ndarray:
+        return self.x[:8].copy()
+
+    @property
+    def offset(self) -> np.ndarray:
+        """Current encoder-tension bias G δ (N)."""
+        return self.G @ self.x[16:]
+
+    @property
+    def tension_std(self) -> np.ndarray:
+        return np.sqrt(np.diag(self.P)[:8])
+
+    def _update(self, z: np.ndarray, H: np.ndarray, R: np.ndarray) -> tuple[float, int]:
+        ok = np.isfinite(z)
+        if not ok.any():
+            return 0.0, 0
+        x, P, y, _, S, _ = kf_update(self.x, self.P, z[ok], R[np.ix_(ok, ok)], H[ok], return_all=True)
+        self.x, self.P = x, P
+        return float(y @ np.linalg.solve(S, y)), int(ok.sum())
+
+    def step(self, z_enc: np.ndarray | None, z_lc: np.ndarray | None,
+             bias_map: np.ndarray | None = None) -> tuple[np.ndarray, float, int]:
+        """Predict one tick, then fold in the finite measurements (``bias_map`` G at the current pose);
+        returns (τ̂ (8,), NIS, dof)."""
+        if bias_map is not None:
+            self.G = np.asarray(bias_map, dtype=float)
+        self.x, self.P = kf_predict(self.x, self.P, self.F, self.Q)
+        nis, dof = 0.0, 0
+        if z_enc is not None:
+            H_enc = np.hstack([np.eye(8), np.zeros((8, 8)), self.G])
+            n, d = self._update(np.asarray(z_enc, dtype=float), H_enc, self.R_enc)
+            nis, dof = nis + n, dof + d
+        if z_lc is not None:
+            n, d = self._update(np.asarray(z_lc, dtype=float), self.H_lc, np.diag(np.square(self.params.loadcell_std)))
+            nis, dof = nis + n, dof + d
+        return self.tension, (nis if dof else float("nan")), dof

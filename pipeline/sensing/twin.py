@@ -1,0 +1,393 @@
+"""Hardware twin of the seed's tension-controlled simulator (§4.2, Fig. 4.8, Fig. 4.12) with tension fusion.
+
+Continuous part (CasADi, RK4 every ``sim_dt``), state z = [q (6), q̇ (6), θ (8), θ̇ (8)]:
+
+    platform   q̈ = a₀(q, q̇) + B(q) τ                       (control/plant.py, rigid body)
+    cables     τ_i = max(0, k_i (L_i(q) − L_u,i) + c (L̇_i − L̇_u,i)),  L_u,i = L_u0,i − r θ_i   (cable.py)
+    motors     J θ̈_i = T_s V_i/V_s − (T_s/ω₀) θ̇_i − r τ_i                (motor.py)
+
+Discrete part, every control tick (1/``loop_hz``), in the order of Fig. 4.12:
+
+1. encoders are read (counts → unstretched lengths with the estimator's homing error), the elastic FK
+   gives the pose and the encoder-derived tensions (fk_estimate.py);
+2. every 1/``sensor_hz`` the load cells are sampled as raw counts (loadcell_model.py); the packet arrives
+   ``latency_s`` later over the radio, unless dropped (loss, outage) or carrying NaN values;
+3. estimators: load cell held (ZOH), the paper's low-pass on the samples, encoder alone, the
+   complementary filter and the Kalman filters (per cable and joint) — all on the same samples;
+4. every 1/``update_hz`` the CLF-QP (the control package's controller, unchanged) gives the desired
+   tensions from the platform state (the seed's hardware had motion capture: the true state is used);
+5. per motor PID on (desired − feedback), feedback the low-passed load cell (``loadcell``) or the
+   Kalman estimate (``fused``); the voltage is held over the tick.
+"""
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass, field
+
+import casadi as ca
+import numpy as np
+
+from pipeline.control.plant import PlatformModel, rotation_sx
+from pipeline.rig.geometry import Rig
+from pipeline.rig.kinematics import cable_lengths, rotation_rpy
+from pipeline.sensing import cable
+from pipeline.sensing.desired import DesiredTensions
+from pipeline.sensing.complementary import Complementary, LowPass, lowpass_alpha
+from pipeline.sensing.fk_estimate import elastic_projector, encoder_estimate
+from pipeline.sensing.kalman import (JointKalman, KalmanParams, PerCableKalman, encoder_tension_covariance,
+                                     motor_accel_std)
+from pipeline.sensing.loadcell_model import LoadCellArray
+from pipeline.sensing.motor import GearMotor
+from pipeline.sensing.pid import Pid, PidGains, simc_pi
+
+log = logging.getLogger(__name__)
+
+FEEDBACKS = ("loadcell", "fused")
+FILTERS = ("per_cable", "joint")
+NZ = 28
+"""Twin state size: platform q, q̇ (12), winch angles and speeds (16)."""
+ESTIMATORS = ("loadcell", "lowpass", "encoder", "complementary", "kalman_per_cable", "kalman_joint")
+
+
+@dataclass(frozen=True)
+class CableModel:
+    youngs_modulus: float       # Pa
+    diameter: float             # m
+    series_compliance: float    # m/N (pulley mount + inline load cell)
+    damping: float              # N·s/m
+
+
+@dataclass(frozen=True)
+class Dropouts:
+    packet_loss: float = 0.0    # probability a load-cell packet never arrives
+    nan_prob: float = 0.0       # probability one value of an arriving packet is NaN
+    encoder_loss: float = 0.0   # probability the encoder read of a tick fails
+    outage_start_s: float = 0.0
+    outage_s: float = 0.0       # every packet sampled in [start, start + outage) is lost
+
+
+@dataclass(frozen=True)
+class FusionTuning:
+    process_voltage_v: float        # command change the motor model turns into σ_a (kalman.motor_accel_std)
+    offset_walk: float              # N/√s
+    encoder_model_std: float        # N, unmodelled encoder-tension error added to the quantisation
+    complementary_hz: float         # crossover of the complementary filter
+    mode: str = "per_cable"         # which Kalman filter is the ``fused`` feedback
+
+
+@dataclass(frozen=True)
+class PidTuning:
+    """``simc``: gains from the loop's delay (pid.simc_pi, τ_c = tau_c_factor · θ); ``fixed``: kp, ki, kd."""
+
+    mode: str = "simc"
+    tau_c_factor: float = 1.0
+    kp: float = 0.15
+    ki: float = 0.3
+    kd: float = 0.0
+    derivative_filter_s: float = 0.05
+    limit: float = 24.0
+    reset_on_update: bool = False
+
+
+@dataclass(frozen=True)
+class TwinParams:
+    motor: GearMotor
+    cable: CableModel
+    pid: PidTuning
+    fusion: FusionTuning
+    sim_dt: float = 0.0005
+    loop_hz: float = 100.0
+    sensor_hz: float = 10.0
+    update_hz: float = 1.0
+    latency_s: float = 0.03
+    fk_hz: float = 10.0
+    lowpass_hz: float = 1.0
+    homing_error_m: float = 1e-4
+    stiffness_error: float = 0.03
+    feedback: str = "loadcell"
+    feedforward: str = "none"
+    dropouts: Dropouts = field(default_factory=Dropouts)
+
+    def __post_init__(self) -> None:
+        if self.feedback not in FEEDBACKS:
+            raise ValueError(f"TwinParams.feedback: one of {FEEDBACKS}, got {self.feedback!r}")
+        if self.pid.mode not in ("simc", "fixed"):
+            raise ValueError(f"TwinParams.pid.mode: one of ('simc', 'fixed'), got {self.pid.mode!r}")
+        if self.fusion.mode not in FILTERS:
+            raise ValueError(f"TwinParams.fusion.mode: one of {FILTERS}, got {self.fusion.mode!r}")
+        for name in ("sim_dt", "loop_hz", "sensor_hz", "update_hz", "lowpass_hz", "fk_hz"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"TwinParams.{name}: must be > 0, got {getattr(self, name)!r}")
+        for name, rate in (("sensor_hz", self.sensor_hz), ("update_hz", self.update_hz), ("fk_hz", self.fk_hz)):
+            ratio = self.loop_hz / rate
+            if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+                raise ValueError(f"TwinParams.{name}: {rate} Hz must divide loop_hz = {self.loop_hz} Hz")
+        ratio = 1.0 / (self.loop_hz * self.sim_dt)
+        if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+            raise ValueError(f"TwinParams.sim_dt: {self.sim_dt} s must divide the tick 1/loop_hz")
+
+    @property
+    def tick(self) -> float:
+        return 1.0 / self.loop_hz
+
+    @property
+    def latency_ticks(self) -> int:
+        return int(round(self.latency_s * self.loop_hz))
+
+    def loop_delay(self) -> float:
+        """Effective delay θ of the tension loop (s): motor time constant and half a tick, plus for the
+        load-cell feedback half a sensor period (hold), the radio latency and the low-pass time constant."""
+        theta = self.motor.time_constant + 0.5 * self.tick
+        if self.feedback == "loadcell":
+            theta += 0.5 / self.sensor_hz + self.latency_s + 1.0 / (2.0 * np.pi * self.lowpass_hz)
+        return theta
+
+    def pid_gains(self, self_stiffness: np.ndarray) -> PidGains:
+        """Per-motor gains: SIMC from k' = k_eff r (dθ̇/dV) and θ = :meth:`loop_delay`, or the fixed ones."""
+        t = self.pid
+        if t.mode == "fixed":
+            return PidGains(t.kp, t.ki, t.kd, t.derivative_filter_s, t.limit)
+        m = self.motor
+        k_int = np.asarray(self_stiffness) * m.roller_radius * m.speed_per_volt()
+        theta = self.loop_delay()
+        kp, ki = simc_pi(k_int, theta, t.tau_c_factor * theta)
+        return PidGains(kp, ki, 0.0, t.derivative_filter_s, t.limit)
+
+
+@dataclass(frozen=True)
+class TwinResult:
+    """Per tick (K,): t; true/desired tensions (K,8); estimator outputs by name (K,8); poses (K,6) absolute;
+    NIS (K,8)/dof (K,8) per cable and (K,)/(K,) joint; voltages (K,8). Load-cell samples (S,): sample and
+    arrival times (NaN arrival if lost), values (S,8) in N (NaN if missing). ``completed`` False if the
+    state became non-finite or left the frame at ``stop_time``."""
+
+    t: np.ndarray
+    tension: np.ndarray
+    desired: np.ndarray
+    estimates: dict[str, np.ndarray]
+    pose: np.ndarray
+    pose_ref: np.ndarray
+    pose_fk: np.ndarray
+    nis: np.ndarray
+    dof: np.ndarray
+    nis_joint: np.ndarray
+    dof_joint: np.ndarray
+    volts: np.ndarray
+    sample_t: np.ndarray
+    arrival_t: np.ndarray
+    samples: np.ndarray
+    encoder_ok: np.ndarray
+    fk_failures: int
+    qp_failures: int
+    completed: bool
+    stop_time: float
+    gains: PidGains
+    loop_delay: float
+
+
+class TwinDynamics:
+    """Compiled continuous dynamics of platform + cables + motors (see module docstring)."""
+
+    def __init__(self, rig: Rig, model: PlatformModel, motor: GearMotor, cab: CableModel, dt: float,
+                 n_sub: int) -> None:
+        z, V, Lu0, m = ca.SX.sym("z", NZ), ca.SX.sym("V", 8), ca.SX.sym("Lu0", 8), ca.SX.sym("m")
+        tau = self._tension(rig, motor, cab, z, Lu0)
+        a0, B = model.affine(z[:6], z[6:12], m)
+        zdot = ca.vertcat(z[6:12], a0 + B @ tau, z[20:28], motor.accel(V, z[20:28], tau))
+        f = ca.Function("twin_f", [z, V, Lu0, m], [zdot])
+        k1 = f(z, V, Lu0, m)
+        k2 = f(z + 0.5 * dt * k1, V, Lu0, m)
+        k3 = f(z + 0.5 * dt * k2, V, Lu0, m)
+        k4 = f(z + dt * k3, V, Lu0, m)
+        rk4 = ca.Function("twin_rk4", [z, V, Lu0, m], [z + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)])
+        self.n_sub = n_sub
+        self._acc = rk4.mapaccum("twin_acc", n_sub)
+        self._tau = ca.Function("twin_tension", [z, Lu0], [tau])
+
+    @staticmethod
+    def _tension(rig: Rig, motor: GearMotor, cab: CableModel, z: ca.SX, Lu0: ca.SX) -> ca.SX:
+        q, qd = z[:6], z[6:12]
+        R = rotation_sx(q[3:])
+        L = ca.vertcat(*[ca.norm_2(ca.DM(a) - R @ ca.DM(b) - q[:3]) for a, b in zip(rig.pulleys, rig.attachments)])
+        Ldot = ca.jtimes(L, q, qd)
+        Lu = Lu0 - motor.roller_radius * z[12:20]
+        k = cable.stiffness(Lu, cab.youngs_modulus, cab.diameter, cab.series_compliance)
+        return cable.tension(L - Lu, Ldot + motor.roller_radius * z[20:28], k, cab.damping, fmax=ca.fmax)
+
+    def advance(self, z: np.ndarray, volts: np.ndarray, Lu0: np.ndarray, mass: float) -> np.ndarray:
+        n = self.n_sub
+        out = self._acc(z, np.repeat(volts.reshape(8, 1), n, axis=1), np.repeat(Lu0.reshape(8, 1), n, axis=1),
+                        np.full((1, n), mass))
+        return np.asarray(out[:, -1]).ravel()
+
+    def tension(self, z: np.ndarray, Lu0: np.ndarray) -> np.ndarray:
+        return np.asarray(self._tau(z, Lu0)).ravel()
+
+
+@dataclass
+class _Radio:
+    """Load-cell packets in flight: (arrival tick, sample index, tensions (8,))."""
+
+    queue: list[tuple[int, int, np.ndarray]] = field(default_factory=list)
+
+    def send(self, arrival: int, index: int, values: np.ndarray) -> None:
+        self.queue.append((arrival, index, values))
+
+    def receive(self, tick: int) -> list[tuple[int, np.ndarray]]:
+        ready = [(i, v) for a, i, v in self.queue if a <= tick]
+        self.queue = [item for item in self.queue if item[0] > tick]
+        return ready
+
+
+def simulate_twin(rig: Rig, model: PlatformModel, desired: DesiredTensions, loadcells: LoadCellArray,
+                  params: TwinParams, t_ref: np.ndarray, ref: np.ndarray, rng: np.random.Generator,
+                  dynamics: TwinDynamics | None = None) -> TwinResult:
+    """Run the twin over the reference ``ref`` (N,18) = [q_d, q̇_d, q̈_d] (absolute) sampled at ``t_ref``.
+
+    ``desired(t, x, ref_t)`` gives the desired tensions at the update instants (desired.py).
+    """
+    p = params
+    motor, cab = p.motor, p.cable
+    tick = p.tick
+    n_sub = int(round(tick / p.sim_dt))
+    dyn = dynamics or TwinDynamics(rig, model, motor, cab, p.sim_dt, n_sub)
+    K = int(np.floor((t_ref[-1] - t_ref[0]) / tick + 1e-9)) + 1
+    t = t_ref[0] + tick * np.arange(K)
+    R_ref = np.column_stack([np.interp(t, t_ref, ref[:, j]) for j in range(18)])
+    sensor_every = int(round(p.loop_hz / p.sensor_hz))
+    update_every = int(round(p.loop_hz / p.update_hz))
+    fk_every = int(round(p.loop_hz / p.fk_hz))
+    lat = p.latency_ticks
+    mass = rig.mass
+
+    # --- initial state: at the first reference pose, cables pretensioned to the first desired tensions
+    x0 = R_ref[0, :12].copy()
+    tau_d = desired(t[0], x0, R_ref[0])
+    L0 = cable_lengths(rig, x0[:3], rotation_rpy(x0[3:6]))[0]
+    Lu0 = cable.unstretched_length(L0, tau_d, cab.youngs_modulus, cab.diameter, cab.series_compliance)
+    z = np.r_[x0, np.zeros(NZ - 12)]
+    # --- what the estimator believes: homing error on L_u0, a stiffness error per cable
+    Lu0_nominal = Lu0 + p.homing_error_m * rng.standard_normal(8)
+    k_gain = 1.0 + p.stiffness_error * rng.standard_normal(8)
+
+    def k_hat(lu: np.ndarray) -> np.ndarray:
+        return k_gain * cable.stiffness(lu, cab.youngs_modulus, cab.diameter, cab.series_compliance)
+
+    def wrench(q: np.ndarray, r: np.ndarray) -> np.ndarray:
+        return np.asarray(model.inverse_dynamics(q, r[6:12], r[12:18], mass)).ravel()
+
+    # --- first reading at rest (the loop starts once the first packet is in)
+    tau_true = dyn.tension(z, Lu0)
+    z_lc0 = loadcells.tension(loadcells.counts(tau_true, rng))
+    lu_enc = Lu0_nominal - motor.reeled_length(motor.encoder_counts(z[12:20]))
+    est = encoder_estimate(rig, lu_enc, k_hat(lu_enc), wrench(x0[:6], R_ref[0]), x0[:3], x0[3:6])
+    lc_std = np.sqrt(loadcells.noise_n**2 + loadcells.resolution_n**2 / 12.0)
+    q_cov = encoder_tension_covariance(rig, x0[:6], k_hat(lu_enc), np.full(8, motor.length_per_count**2 / 12.0))
+    enc_cov = q_cov + p.fusion.encoder_model_std**2 * np.eye(8)
+    enc_std = np.sqrt(np.diag(enc_cov))
+    kp = KalmanParams(dt=tick, accel_std=motor_accel_std(motor, k_hat(lu_enc), p.fusion.process_voltage_v),
+                      offset_walk=p.fusion.offset_walk, encoder_std=enc_std, loadcell_std=lc_std,
+                      latency_s=lat * tick,
+                      initial_std=(float(np.max(lc_std)), 1.0, float(np.max(np.hypot(lc_std, enc_std)))))
+    offset0 = z_lc0 - est.tension
+    kf_cable = PerCableKalman(kp, z_lc0, offset0)
+    def bias_map(q: np.ndarray, lu: np.ndarray) -> np.ndarray:
+        kk = k_hat(lu)
+        return -kk[:, None] * elastic_projector(rig, q, kk)
+
+    kf_joint = JointKalman(kp, z_lc0, enc_cov, bias_map(x0[:6], lu_enc), offset0, p.homing_error_m,
+                           p.fusion.offset_walk / float(np.mean(k_hat(lu_enc))))
+    lpf = LowPass(8, lowpass_alpha(p.lowpass_hz, 1.0 / p.sensor_hz))
+    lpf.update(z_lc0)
+    comp = Complementary(8, p.fusion.complementary_hz, 1.0 / p.sensor_hz, lat, offset0)
+    hold = z_lc0.copy()
+    tau_enc = est.tension.copy()
+    k_self = k_hat(lu_enc) * np.diag(elastic_projector(rig, x0[:6], k_hat(lu_enc)))
+    gains = p.pid_gains(k_self)
+    pid = Pid(gains, 8, tick)
+    pid.preload(motor.holding_voltage(tau_d))
+    radio = _Radio()
+    d = p.dropouts
+
+    rec = {name: np.empty((K, 8)) for name in ("tension", "desired", "volts", "nis", "dof", *ESTIMATORS)}
+    pose, pose_fk = np.empty((K, 6)), np.empty((K, 6))
+    nis_j, dof_j = np.empty(K), np.zeros(K, dtype=int)
+    enc_ok = np.ones(K, dtype=bool)
+    n_samples = (K - 1) // sensor_every + 1
+    sample_t = t[::sensor_every][:n_samples]
+    arrival_t = np.full(n_samples, np.nan)
+    samples = np.full((n_samples, 8), np.nan)
+    fk_failures = 0
+    completed, stop = True, K
+    if p.feedforward == "kinematic":
+        L_ref = cable_lengths(rig, R_ref[:, :3], rotation_rpy(R_ref[:, 3:6]))
+        v_ff = -np.gradient(L_ref, tick, axis=0) / (motor.roller_radius * motor.speed_per_volt())
+    else:
+        v_ff = np.zeros((K, 8))
+    for k in range(K):
+        tau_true = dyn.tension(z, Lu0)
+        # 1. encoders → elastic FK
+        if rng.random() >= d.encoder_loss:
+            lu_enc = Lu0_nominal - motor.reeled_length(motor.encoder_counts(z[12:20]))
+            est = encoder_estimate(rig, lu_enc, k_hat(lu_enc), wrench(est.pose, R_ref[k]), est.p, est.rpy,
+                                   use_fk=k % fk_every == 0)
+            fk_failures += not est.ok
+            if np.all(np.isfinite(est.tension)):
+                tau_enc = est.tension
+            z_enc = tau_enc if est.ok else None
+        else:
+            enc_ok[k], z_enc = False, None
+        # 2. load-cell sample → radio
+        if k % sensor_every == 0:
+            s = k // sensor_every
+            in_outage = d.outage_s > 0 and d.outage_start_s <= t[k] < d.outage_start_s + d.outage_s
+            if not in_outage and rng.random() >= d.packet_loss:
+                values = loadcells.tension(loadcells.counts(tau_true, rng))
+                values[rng.random(8) < d.nan_prob] = np.nan
+                radio.send(k + lat, s, values)
+        z_lc = None
+        for s, values in radio.receive(k):
+            arrival_t[s], samples[s] = t[k], values
+            z_lc = values
+        # 3. estimators
+        if z_lc is not None:
+            hold = np.where(np.isfinite(z_lc), z_lc, hold)
+            lpf.update(z_lc)
+        tau_cf = comp.encoder(tau_enc)
+        if z_lc is not None:
+            comp.loadcell(z_lc)
+        tau_kc, nis, dof = kf_cable.step(z_enc, z_lc)
+        tau_kj, nis_j[k], dof_j[k] = kf_joint.step(z_enc, z_lc, bias_map(est.pose, lu_enc))
+        fused = tau_kc if p.fusion.mode == "per_cable" else tau_kj
+        feedback = lpf.y if p.feedback == "loadcell" else fused
+        # 4. desired tensions at the update rate
+        if k % update_every == 0 and k > 0:
+            tau_d = desired(t[k], z[:12], R_ref[k])
+            if p.pid.reset_on_update:
+                pid.reset()
+        # 5. PID → motors
+        volts = motor.effective_voltage(pid.step(tau_d - feedback) + v_ff[k])
+        for name, value in (("tension", tau_true), ("desired", tau_d), ("volts", volts), ("nis", nis),
+                            ("dof", dof), ("loadcell", hold), ("lowpass", lpf.y), ("encoder", tau_enc),
+                            ("complementary", tau_cf), ("kalman_per_cable", tau_kc), ("kalman_joint", tau_kj)):
+            rec[name][k] = value
+        pose[k], pose_fk[k] = z[:6], est.pose
+        if k == K - 1:
+            break
+        z = dyn.advance(z, volts, Lu0, mass)
+        pos = z[:3]
+        if (not np.all(np.isfinite(z)) or np.any(np.abs(pos[:2]) > rig.frame_size / 2)
+                or not 0.0 < pos[2] < rig.frame_size):
+            completed, stop = False, k + 1
+            log.warning("twin state non-finite or outside the frame at t=%.3f s; run stopped", t[k + 1])
+            break
+    cut = slice(0, stop)
+    keep = sample_t <= t[stop - 1] - lat * tick + 1e-12      # samples still in flight at the end are not gaps
+    return TwinResult(
+        t=t[cut], tension=rec["tension"][cut], desired=rec["desired"][cut],
+        estimates={name: rec[name][cut] for name in ESTIMATORS}, pose=pose[cut], pose_ref=R_ref[cut, :6],
+        pose_fk=pose_fk[cut], nis=rec["nis"][cut], dof=rec["dof"][cut].astype(int), nis_joint=nis_j[cut],
+        dof_joint=dof_j[cut], volts=rec["volts"][cut], sample_t=sample_t[keep], arrival_t=arrival_t[keep],
+        samples=samples[keep], encoder_ok=enc_ok[cut], fk_failures=fk_failures,
+        qp_failures=int(desired.failures), completed=completed, stop_time=float(t[stop - 1]), gains=gains,
+        loop_delay=p.loop_delay())

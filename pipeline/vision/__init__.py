@@ -1,0 +1,1 @@
+"""Camera-based deck rotation estimation (seed Ch. 5): pinhole camera, rendering, detection, estimators."""

@@ -1,0 +1,242 @@
+"""Control stage (seed Ch. 2, §4.1): closed-loop simulation of the platform following the trajectory.
+
+The controller (controller=es_clf_qp | clf_qp_paper | pd_tension_distribution) sets the 8 cable tensions at
+controller.rate_hz; the rigid-body plant integrates with RK4 every controller.plant_dt_s; the drone of the
+landing group lands at landing.time_s. Writes states.parquet (plant grid), steps.parquet (control steps),
+Figs 4.4–4.6-style plots, control.mcap (poses, tensions, V, V̇, a Foxglove scene at ~20 Hz) and the metrics
+of Table 4.2 plus the QP record, the CLF check on the plant and the landing response.
+"""
+from __future__ import annotations
+
+import logging
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+from omegaconf import OmegaConf
+
+from pipeline.control import metrics as M
+from pipeline.control.base import ControllerParams
+from pipeline.control.factory import make_controller
+from pipeline.control.plant import Plant, PlatformModel
+from pipeline.control.simulate import Landing, Reference, SimResult, plant_mass, simulate
+from pipeline.errors import StageError
+from pipeline.mcap_log import pose as fox_pose
+from pipeline.mcap_log import stamp, vec3
+from pipeline.motion.trajectory import Trajectory
+from pipeline.rig.geometry import Rig, rig_from_dict
+from pipeline.rig.kinematics import rotation_rpy
+from pipeline.runner import StageContext, stage
+
+log = logging.getLogger(__name__)
+LOG_RATE_HZ = 20.0
+SHOW = np.array([1e3, 1e3, 1e3, *[np.rad2deg(1.0)] * 3])   # error display units: mm, deg
+LABELS = ["surge (mm)", "sway (mm)", "heave (mm)", "roll (°)", "pitch (°)", "yaw (°)"]
+PARAM_KEYS = tuple(ControllerParams.__dataclass_fields__)
+
+
+def _params(cfg: dict) -> ControllerParams:
+    kw = {k: cfg[k] for k in PARAM_KEYS if k in cfg}
+    if "tracking_weights" in kw:
+        kw["tracking_weights"] = tuple(float(w) for w in kw["tracking_weights"])
+    return ControllerParams(**kw)
+
+
+def _mark(ax, landing: Landing | None, spans: list[list[float]]) -> None:
+    if landing is not None and landing.mass_kg > 0:
+        ax.axvline(landing.time_s, color="k", ls="--", lw=0.8)
+    for a, b in spans:
+        ax.axvspan(a, b, color="red", alpha=0.12, lw=0)
+
+
+def _fig_errors(sim: SimResult, err: np.ndarray, landing: Landing | None, spans: list[list[float]], title: str):
+    fig, axes = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
+    shown = err * SHOW
+    for j in range(3):
+        axes[0].plot(sim.t, shown[:, j], lw=0.8, label=LABELS[j].split()[0])
+        axes[1].plot(sim.t, shown[:, j + 3], lw=0.8, label=LABELS[j + 3].split()[0])
+    axes[0].set_ylabel("position error (mm)")
+    axes[1].set_ylabel("rotation error (°)")
+    axes[1].set_xlabel("time (s)")
+    for ax in axes:
+        _mark(ax, landing, spans)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8, ncol=3)
+    fig.suptitle(title)
+    fig.tight_layout()
+    return fig
+
+
+def _fig_tensions(sim: SimResult, rig: Rig, landing: Landing | None, spans: list[list[float]], title: str):
+    fig, axes = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
+    t = sim.t[sim.idx]
+    for ax, sel, name in ((axes[0], rig.upper, "upper"), (axes[1], ~rig.upper, "lower")):
+        for i in np.flatnonzero(sel):
+            ax.step(t, sim.tau[:, i], where="post", lw=0.8, label=f"cable {i + 1}")
+        for lim in (rig.tension_min, rig.tension_max):
+            ax.axhline(lim, color="r", lw=1.0, ls=":")
+        _mark(ax, landing, spans)
+        ax.set_ylabel(f"{name} tension (N)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, ncol=4)
+    axes[1].set_xlabel("time (s)")
+    fig.suptitle(title)
+    fig.tight_layout()
+    return fig
+
+
+def _fig_lyapunov(sim: SimResult, chk: M.ClfCheck, landing: Landing | None, title: str):
+    fig, axes = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
+    t = sim.t[sim.idx]
+    axes[0].semilogy(t, np.maximum(sim.V, 1e-16), lw=0.8, label="V (controller, each step)")
+    axes[0].semilogy(t[:len(chk.V0)], np.maximum(chk.V0, 1e-16), lw=0.8, alpha=0.7, label="V (plant)")
+    axes[0].set_ylabel("V")
+    axes[1].plot(t, sim.Vdot, lw=0.8, label="V̇ (controller model)")
+    axes[1].plot(t[:len(chk.Vdot)], chk.Vdot, lw=0.6, alpha=0.7, label="V̇ (plant, interval mean)")
+    axes[1].set_ylabel("V̇")
+    axes[1].set_xlabel("time (s)")
+    for ax in axes:
+        _mark(ax, landing, [])
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle(title)
+    fig.tight_layout()
+    return fig
+
+
+def _frame_lines(size: float) -> list[dict]:
+    h = size / 2.0
+    corners = np.array([[sx * h, sy * h, z] for z in (0.0, size) for sx, sy in ((1, 1), (-1, 1), (-1, -1), (1, -1))])
+    edges = [(i, (i + 1) % 4) for i in range(4)] + [(4 + i, 4 + (i + 1) % 4) for i in range(4)] + \
+            [(i, i + 4) for i in range(4)]
+    return [vec3(*corners[k]) for e in edges for k in e]
+
+
+def _write_mcap(ctx: StageContext, sim: SimResult, ref: Reference, rig: Rig) -> None:
+    step = max(1, int(round(1.0 / (LOG_RATE_HZ * (sim.t[1] - sim.t[0])))))
+    idx = np.arange(0, len(sim.t), step)
+    k_of = np.searchsorted(sim.idx, idx, side="right") - 1
+    R = rotation_rpy(sim.x[idx, 3:6])
+    Rd = rotation_rpy(ref.pose[idx, 3:])
+    frame = _frame_lines(rig.frame_size)
+    ident = fox_pose(np.zeros(3), np.eye(3))
+    grey, green, blue = ({"r": 0.5, "g": 0.8, "b": 0.5, "a": 1.0}, {"r": 0.1, "g": 0.1, "b": 0.1, "a": 1.0},
+                         {"r": 0.2, "g": 0.4, "b": 0.9, "a": 0.9})
+    with ctx.mcap() as out:
+        for n, (j, k) in enumerate(zip(idx, k_of)):
+            t = float(sim.t[j])
+            ts = stamp(t)
+            out.write("/control/pose", "foxglove.PoseInFrame",
+                      {"timestamp": ts, "frame_id": "world", "pose": fox_pose(sim.x[j, :3], R[n])}, t)
+            out.write("/control/desired_pose", "foxglove.PoseInFrame",
+                      {"timestamp": ts, "frame_id": "world", "pose": fox_pose(ref.pose[j, :3], Rd[n])}, t)
+            out.write("/control/tensions", "cdpr.Tensions",
+                      {"t": t, "tension_n": [float(v) for v in sim.tau[k]],
+                       "limits_n": [rig.tension_min, rig.tension_max]}, t)
+            out.write("/control/lyapunov", "cdpr.Lyapunov",
+                      {"t": t, "V": float(sim.V[k]), "Vdot": float(sim.Vdot[k]),
+                       "delta": float(np.nan_to_num(sim.delta[k])), "qp_ok": bool(sim.ok[k])}, t)
+            attach = sim.x[j, :3] + rig.attachments @ R[n].T
+            cables = [vec3(*pt) for i in range(8) for pt in (attach[i], rig.pulleys[i])]
+            out.write("/control/scene", "foxglove.SceneUpdate", {"deletions": [], "entities": [{
+                "timestamp": ts, "frame_id": "world", "id": "rig", "lifetime": {"sec": 0, "nsec": 0},
+                "frame_locked": False, "metadata": [], "arrows": [], "spheres": [], "cylinders": [],
+                "triangles": [], "texts": [], "models": [],
+                "cubes": [{"pose": fox_pose(sim.x[j, :3], R[n]), "size": vec3(rig.width, rig.width, rig.height),
+                           "color": blue}],
+                "lines": [{"type": 2, "pose": ident, "thickness": 0.004, "scale_invariant": False,
+                           "points": frame, "color": grey, "colors": [], "indices": []},
+                          {"type": 2, "pose": ident, "thickness": 0.002, "scale_invariant": False,
+                           "points": cables, "color": green, "colors": [], "indices": []}]}]}, t)
+
+
+@stage("control", reads=("rig", "controller", "landing"), needs=("trajectory",))
+def run(ctx: StageContext) -> dict:
+    ccfg = OmegaConf.to_container(ctx.cfg.controller, resolve=True)
+    lcfg = OmegaConf.to_container(ctx.cfg.landing, resolve=True)
+    rig = rig_from_dict(OmegaConf.to_container(ctx.cfg.rig, resolve=True))  # type: ignore[arg-type]
+    traj = Trajectory.from_frame(ctx.read_table("trajectory", "trajectory"))
+    traj_name = ctx.metrics("trajectory").get("name", "")
+    params = _params(ccfg)  # type: ignore[arg-type]
+    landing = Landing(float(lcfg["mass_kg"]), float(lcfg["time_s"]), bool(lcfg["announced"])) \
+        if lcfg["mass_kg"] > 0 else None
+
+    model = PlatformModel(rig)
+    plant = Plant(model, float(ccfg["plant_dt_s"]))
+    controller = make_controller(params, rig, model)
+    home = np.r_[rig.home, 0.0, 0.0, 0.0]
+    ref = Reference(traj.t, traj.pose + home, traj.vel, traj.acc).resample(plant.dt)
+    sim = simulate(plant, controller, ref, landing)
+    if not np.all(np.isfinite(sim.x)):
+        j = int(np.argwhere(~np.isfinite(sim.x))[0, 0])
+        raise StageError(f"control: plant state non-finite at t = {sim.t[j]:.3f} s")
+
+    err = M.tracking_error(sim, ref)
+    bad_ref = M.infeasible_reference(model, ref, plant_mass(rig.mass, ref.t, landing))
+    spans = M.ranges(ref.t, bad_ref, 2.0 * plant.dt * 10)
+    chk = M.clf_check(sim, ref, controller)
+    t_steps = sim.t[sim.idx]
+    failures = M.ranges(t_steps, ~sim.ok, 1.5 / controller.rate_hz)
+    delta = np.nan_to_num(sim.delta, nan=np.inf)
+    feasible = ~bad_ref[:len(sim.t)]
+    metrics = {
+        "controller": ccfg["name"], "kind": params.kind, "trajectory": traj_name, "rate_hz": params.rate_hz,
+        "plant_dt_s": plant.dt, "solver": params.solver,
+        "landing_announced": bool(landing.announced) if landing else False,
+        "landing_mass_kg": landing.mass_kg if landing else 0.0,
+        **M.tracking(err, ref),
+        "rmse_reference_feasible": M.tracking(err, ref, feasible)["rmse"] if feasible.any() else None,
+        **M.tensions(sim, rig.upper, rig.tension_min, rig.tension_max),
+        "qp_failures": int((~sim.ok).sum()), "qp_failure_ranges_s": failures[:50],
+        "control_steps": int(len(sim.idx)),
+        "V_max": float(np.max(sim.V)), "Vdot_max": float(np.max(sim.Vdot)),
+        "V_plant_max": float(np.max(chk.V0)) if len(chk.V0) else 0.0,
+        "Vdot_plant_max": float(np.max(chk.Vdot)) if len(chk.Vdot) else 0.0,
+        "solve_us": {"median": float(np.median(sim.solve_us)), "p99": float(np.percentile(sim.solve_us, 99))},
+        "delta_zero_pct": float(100.0 * np.mean(np.abs(delta) <= M.DELTA_TOL)),
+        "clf_check": M.clf_summary(chk, sim),
+        "reference_infeasible_s": spans[:50],
+        "reference_infeasible_pct": float(100.0 * bad_ref.mean()),
+        "completed": sim.completed, "stop_time_s": sim.stop_time,
+    }
+    if not spans:
+        metrics.pop("rmse_reference_feasible")
+    if landing is not None and landing.time_s > sim.t[-1]:
+        landing = None   # not within this run (e.g. a shortened trajectory)
+    if landing is not None:
+        metrics["landing"] = M.landing_response(err, sim.t, landing)
+    if not sim.completed:
+        log.warning("[control] the platform left the frame at t = %.3f s; metrics cover the run until then",
+                    sim.stop_time)
+    if spans:
+        log.warning("[control] the reference is not wrench-feasible within the tension limits in %s",
+                    ", ".join(f"{a:.2f}–{b:.2f} s" for a, b in spans[:5]))
+    if metrics["qp_failures"]:
+        log.warning("[control] %d QP failures (last feasible tensions held) in %s", metrics["qp_failures"],
+                    ", ".join(f"{a:.2f}–{b:.2f} s" for a, b in failures[:5]))
+
+    states = pd.DataFrame(np.column_stack([sim.t, sim.x, ref.pose[:len(sim.t)], err]),
+                          columns=["t", "x", "y", "z", "roll", "pitch", "yaw", "vx", "vy", "vz", "vroll", "vpitch",
+                                   "vyaw", "x_d", "y_d", "z_d", "roll_d", "pitch_d", "yaw_d", "e_x", "e_y", "e_z",
+                                   "e_roll", "e_pitch", "e_yaw"])
+    ctx.table("states", states)
+    steps = pd.DataFrame(np.column_stack([t_steps, sim.tau, sim.V, sim.Vdot, sim.delta, sim.ok, sim.solve_us]),
+                         columns=["t", *[f"tau_{i + 1}" for i in range(8)], "V", "Vdot", "delta", "qp_ok",
+                                  "solve_us"])
+    ctx.table("steps", steps, missing=("delta",))
+
+    what = f"{ccfg['name']} at {params.rate_hz:g} Hz on '{traj_name}'"
+    land = (f"; dashed: {landing.mass_kg:g} kg landing at {landing.time_s:g} s "
+            f"({'announced' if landing.announced else 'unannounced'})") if landing else ""
+    red = "; red: reference outside the wrench-feasible set" if spans else ""
+    ctx.figure("fig_4_4", _fig_errors(sim, err, landing, spans, f"Tracking error, {what}"),
+               f"Tracking errors, {what} (cf. Fig. 4.4){land}{red}")
+    ctx.figure("fig_4_5", _fig_tensions(sim, rig, landing, spans, f"Cable tensions, {what}"),
+               f"Cable tensions with the limits (dotted), {what} (cf. Fig. 4.5){land}{red}")
+    ctx.figure("fig_4_6", _fig_lyapunov(sim, chk, landing, f"CLF, {what}"),
+               f"The controller's V and V̇ at each control step and on the plant (cf. Fig. 4.6), {what}{land}")
+    _write_mcap(ctx, sim, ref, rig)
+    return metrics

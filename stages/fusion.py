@@ -1,0 +1,385 @@
+"""Fusion stage (seed §4.2–4.3, §8.1): the hardware twin at 1 Hz and 10 Hz updates, and Kalman tension fusion.
+
+Runs the twin of pipeline/sensing/twin.py for the configured (update_hz, feedback) and, on the same noise
+draw, the seed's two tests (1 Hz and 10 Hz, PID on the low-passed load cell) and both with the fused
+feedback; with ``sensors.ablation`` also without the motor feed-forward, with the PID integral reset at
+every update, and with the other reading of Fig. 4.11's noise unit. Writes twin.parquet (the configured
+run), runs.csv, fusion.mcap (true / measured / fused tensions and poses), Fig. 4.13/4.15-style figures and
+the estimator comparison; metrics.json holds the configured run at the top level and every run under ``runs``.
+"""
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import fields, replace
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+from omegaconf import OmegaConf
+
+from pipeline.control.base import ControllerParams
+from pipeline.control.factory import make_controller
+from pipeline.control.plant import Plant, PlatformModel
+from pipeline.errors import ConfigError, DataError, StageError
+from pipeline.mcap_log import pose as fox_pose
+from pipeline.mcap_log import stamp
+from pipeline.motion.trajectory import DOFS, Trajectory
+from pipeline.rig.geometry import Rig, rig_from_dict
+from pipeline.rig.kinematics import cable_lengths, rotation_rpy
+from pipeline.runner import StageContext, stage
+from pipeline.sensing import evaluate as ev
+from pipeline.sensing.cable import stiffness
+from pipeline.sensing.desired import TwinFeedback, model_profile
+from pipeline.sensing.loadcell_model import LoadCellArray, noise_grams
+from pipeline.sensing.motor import RPM, GearMotor
+from pipeline.sensing.twin import (CableModel, Dropouts, FusionTuning, PidTuning, TwinDynamics, TwinParams,
+                                   TwinResult, simulate_twin)
+
+log = logging.getLogger(__name__)
+ESTIMATORS = ("loadcell", "lowpass", "encoder", "complementary", "kalman_per_cable", "kalman_joint")
+COMPARE = ((1.0, "loadcell"), (10.0, "loadcell"), (10.0, "fused"), (1.0, "fused"))
+MCAP_RATE_HZ = 20.0
+PAPER_TRACKING = {1.0: {"lower": 1.93, "upper": 1.62}, 10.0: {"lower": 2.90, "upper": 1.67}}  # §4.2.4
+
+
+# --- inputs -------------------------------------------------------------------------------------------
+def _loadcells(ctx: StageContext, scfg: dict[str, Any]) -> LoadCellArray:
+    """Per-cable calibration lines from the calibration stage (sensor ids of sensors.loadcell.sensor_ids)."""
+    path = ctx.input("calibration") / "metrics.json"
+    fits = {s.get("id"): s for s in ctx.metrics("calibration").get("sensors", [])}
+    lc = scfg["loadcell"]
+    a, b = [], []
+    for cable, sid in enumerate(lc["sensor_ids"]):
+        fit = fits.get(sid)
+        fit = fit.get("robust", fit) if fit is not None and lc["fit"] == "robust" else fit
+        values = (fit or {}).get("a"), (fit or {}).get("b")
+        if fit is None or not all(isinstance(v, (int, float)) and math.isfinite(v) for v in values) or values[0] == 0:
+            raise DataError(f"{path}: no usable calibration (a, b) for sensor {sid} of cable {cable}; rerun the "
+                            "calibration stage or fix sensors.loadcell.sensor_ids")
+        a.append(float(values[0]))
+        b.append(float(values[1]))
+    return LoadCellArray(np.array(a), np.array(b), noise_grams(lc["noise_sigma"], lc["noise_unit"]))
+
+
+def _controller_params(ccfg: dict[str, Any], **override: Any) -> ControllerParams:
+    kw = {f.name: ccfg[f.name] for f in fields(ControllerParams) if f.name in ccfg}
+    kw = {k: tuple(v) if isinstance(v, list) else v for k, v in kw.items()}
+    return ControllerParams(**{**kw, **override})
+
+
+def _twin_params(scfg: dict[str, Any], rig_cfg: dict[str, Any]) -> TwinParams:
+    m, c, lc, pid, fu, d = (scfg[k] for k in ("motor", "cable", "loadcell", "pid", "fusion", "dropouts"))
+    motor = GearMotor(stall_torque=m["stall_torque_nm"], no_load_speed=m["no_load_speed_rpm"] * RPM,
+                      stall_current=m["stall_current_a"], supply_voltage=m["supply_voltage_v"],
+                      gear_ratio=m["gear_ratio"], encoder_cpr=m["encoder_cpr"],
+                      rotor_inertia=m["rotor_inertia_kgm2"], roller_radius=m["roller_radius_m"],
+                      deadband_v=m["deadband_v"])
+    cab = CableModel(youngs_modulus=rig_cfg["cable"]["youngs_modulus_pa"], diameter=rig_cfg["cable"]["diameter"],
+                     series_compliance=c["series_compliance_m_per_n"], damping=c["damping_n_s_per_m"])
+    return TwinParams(
+        motor=motor, cable=cab,
+        pid=PidTuning(mode=pid["mode"], tau_c_factor=pid["tau_c_factor"], kp=pid["kp"], ki=pid["ki"], kd=pid["kd"],
+                      derivative_filter_s=pid["derivative_filter_s"], limit=pid["limit_v"],
+                      reset_on_update=pid["reset_on_update"]),
+        fusion=FusionTuning(process_voltage_v=fu["process_voltage_v"], offset_walk=fu["offset_walk_n_per_sqrt_s"],
+                            encoder_model_std=fu["encoder_model_std_n"], complementary_hz=fu["complementary_hz"],
+                            mode=fu["filter"]),
+        sim_dt=scfg["sim_dt_s"], loop_hz=scfg["loop_hz"], sensor_hz=lc["rate_hz"], update_hz=scfg["update_hz"],
+        latency_s=lc["latency_s"], fk_hz=fu["fk_hz"], lowpass_hz=lc["lowpass_hz"],
+        homing_error_m=c["homing_error_m"], stiffness_error=c["stiffness_error"], feedback=scfg["feedback"],
+        feedforward=scfg["feedforward"], dropouts=Dropouts(**d))
+
+
+def _check_stiffness(params: TwinParams, lengths: np.ndarray) -> None:
+    k = stiffness(lengths, params.cable.youngs_modulus, params.cable.diameter, params.cable.series_compliance)
+    if not np.all(np.isfinite(k)) or np.any(k <= 0):
+        raise ConfigError(f"sensors.cable.series_compliance_m_per_n: gives a non-positive cable stiffness {k}; "
+                          "check rig.cable.youngs_modulus_pa and rig.cable.diameter")
+
+
+# --- scores -------------------------------------------------------------------------------------------
+def _clean(obj: Any) -> Any:
+    """NaN/inf → None (not computed), numpy scalars → Python; recursively."""
+    if isinstance(obj, dict):
+        return {k: _clean(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_clean(v) for v in obj]
+    if isinstance(obj, (float, np.floating)):
+        return float(obj) if math.isfinite(obj) else None
+    if isinstance(obj, np.integer):
+        return int(obj)
+    return obj
+
+
+def _score(res: TwinResult, params: TwinParams, rig: Rig) -> dict[str, Any]:
+    est = {name: ev.rmse(res.estimates[name], res.tension) for name in ESTIMATORS}
+    kalman = est["kalman_per_cable" if params.fusion.mode == "per_cable" else "kalman_joint"]
+    best_single = min(est["loadcell"], est["encoder"])
+    track, meas = ev.group_scores(res.tension, res.desired, rig.upper), ev.measured_tracking(res, rig.upper)
+    state = ev.state_scores(res)
+    return {
+        "update_hz": params.update_hz, "feedback": params.feedback, "feedforward": params.feedforward,
+        "pid_reset_on_update": params.pid.reset_on_update, "completed": res.completed, "stop_time_s": res.stop_time,
+        "tension_rmse_n": {**{k: est[k] for k in ("loadcell", "lowpass", "encoder", "complementary")},
+                           "kalman": kalman, "kalman_per_cable": est["kalman_per_cable"],
+                           "kalman_joint": est["kalman_joint"]},
+        "kalman_over_best_single": kalman / best_single if best_single > 0 else None,
+        "tracking_rmse_n": track["rmse_n"], "tracking_nrmse_pct": track["nrmse_pct"],
+        "measured_tracking_rmse_n": meas["rmse_n"], "measured_tracking_nrmse_pct": meas["nrmse_pct"],
+        "state_rmse": state["rmse"], "state_nrmse_pct": state["nrmse_pct"],
+        "fk_pose_rmse": ev.fk_pose_scores(res), "gaps": ev.gaps(res),
+        "nis": {"per_cable": ev.nis_share(res.nis.ravel(), res.dof.ravel()),
+                "joint": ev.nis_share(res.nis_joint, res.dof_joint)},
+        "pid": {"kp_v_per_n": np.asarray(res.gains.kp, dtype=float).tolist(),
+                "ki_v_per_n_s": np.asarray(res.gains.ki, dtype=float).tolist(), "loop_delay_s": res.loop_delay},
+        "fk_failures": res.fk_failures, "qp_failures": res.qp_failures,
+        "tension_range_n": [float(np.min(res.tension)), float(np.max(res.tension))],
+    }
+
+
+def _ratio(a: dict[str, float], b: dict[str, float]) -> dict[str, float | None]:
+    return {k: (a[k] / b[k] if b[k] else None) for k in ("lower", "upper")}
+
+
+def _overall(s: dict[str, float]) -> float:
+    """RMSE over all eight cables from the two group RMSEs (4 cables each)."""
+    return math.sqrt(0.5 * (s["lower"] ** 2 + s["upper"] ** 2))
+
+
+# --- figures ------------------------------------------------------------------------------------------
+def _fig_tensions(runs: dict[str, TwinResult], rig: Rig) -> plt.Figure:
+    fig, axes = plt.subplots(2, 1, figsize=(11, 7), sharex=True)
+    for ax, (name, hz) in zip(axes, (("hz1_loadcell", 1), ("hz10_loadcell", 10))):
+        res = runs[name]
+        got = np.isfinite(res.arrival_t)
+        for i in range(8):
+            color = "tab:blue" if rig.upper[i] else "tab:red"
+            ax.step(res.t, res.desired[:, i], where="post", color=color, lw=1.0)
+            ax.plot(res.sample_t[got], res.samples[got, i], ".", color=color, ms=2.5)
+        ax.set_title(f"{hz} Hz desired-tension update: desired (steps) and measured load-cell samples (dots)",
+                     fontsize=9)
+        ax.set_ylabel("tension (N)")
+        ax.grid(alpha=0.3)
+    axes[-1].set_xlabel("t (s)")
+    fig.tight_layout()
+    return fig
+
+
+def _fig_states(runs: dict[str, TwinResult]) -> plt.Figure:
+    fig, axes = plt.subplots(6, 2, figsize=(12, 11), sharex=True)
+    scale = np.r_[100.0, 100.0, 100.0, np.degrees(1.0), np.degrees(1.0), np.degrees(1.0)]
+    units = ["cm"] * 3 + ["deg"] * 3
+    for col, (name, hz) in enumerate((("hz1_loadcell", 1), ("hz10_loadcell", 10))):
+        res = runs[name]
+        rel = np.r_[res.pose_ref[0, :3], 0.0, 0.0, 0.0]
+        for j in range(6):
+            ax = axes[j, col]
+            ax.plot(res.t, (res.pose_ref[:, j] - rel[j]) * scale[j], "k-", lw=1.0, label="desired")
+            ax.plot(res.t, (res.pose[:, j] - rel[j]) * scale[j], "--", color="tab:orange", lw=1.0, label="actual")
+            ax.set_ylabel(f"{DOFS[j]} ({units[j]})", fontsize=8)
+            ax.grid(alpha=0.3)
+        axes[0, col].set_title(f"{hz} Hz desired-tension update", fontsize=9)
+    axes[0, 0].legend(fontsize=7)
+    axes[-1, 0].set_xlabel("t (s)")
+    axes[-1, 1].set_xlabel("t (s)")
+    fig.tight_layout()
+    return fig
+
+
+def _fig_estimators(res: TwinResult, scores: dict[str, dict[str, Any]], cable: int) -> plt.Figure:
+    fig, (ax0, ax1) = plt.subplots(1, 2, figsize=(13, 4.5), gridspec_kw={"width_ratios": [2, 1]})
+    for name, style in (("loadcell", "tab:gray"), ("encoder", "tab:green"), ("complementary", "tab:purple"),
+                        ("kalman_per_cable", "tab:blue"), ("kalman_joint", "tab:red")):
+        ax0.plot(res.t, res.estimates[name][:, cable] - res.tension[:, cable], color=style, lw=0.8, label=name)
+    ax0.set_title(f"estimate − true tension, cable {cable}", fontsize=9)
+    ax0.set_xlabel("t (s)")
+    ax0.set_ylabel("error (N)")
+    ax0.grid(alpha=0.3)
+    ax0.legend(fontsize=7)
+    names = ["loadcell", "lowpass", "encoder", "complementary", "kalman_per_cable", "kalman_joint"]
+    width = 0.8 / len(scores)
+    for k, (run, sc) in enumerate(scores.items()):
+        ax1.bar(np.arange(len(names)) + k * width, [sc["tension_rmse_n"][n] or 0.0 for n in names], width,
+                label=run)
+    ax1.set_xticks(np.arange(len(names)) + 0.4 - width / 2, names, rotation=35, fontsize=7, ha="right")
+    ax1.set_ylabel("tension RMSE vs true (N)")
+    ax1.set_yscale("log")
+    ax1.legend(fontsize=6)
+    ax1.grid(alpha=0.3, axis="y")
+    fig.tight_layout()
+    return fig
+
+
+def _fig_feedback(runs: dict[str, TwinResult], scores: dict[str, dict[str, Any]], rig: Rig) -> plt.Figure:
+    fig, (ax0, ax1) = plt.subplots(1, 2, figsize=(13, 4.5), gridspec_kw={"width_ratios": [2, 1]})
+    cable = int(np.flatnonzero(~rig.upper)[0])
+    for name, color in (("hz10_loadcell", "tab:gray"), ("hz10_fused", "tab:blue")):
+        res = runs[name]
+        ax0.plot(res.t, res.tension[:, cable], color=color, lw=1.0, label=f"true tension, {name}")
+    ax0.step(runs["hz10_loadcell"].t, runs["hz10_loadcell"].desired[:, cable], "k--", where="post", lw=0.8,
+             label="desired")
+    ax0.set_title(f"10 Hz updates, lower cable {cable}: PID on load cell vs on the Kalman estimate", fontsize=9)
+    ax0.set_xlabel("t (s)")
+    ax0.set_ylabel("tension (N)")
+    ax0.legend(fontsize=7)
+    ax0.grid(alpha=0.3)
+    labels, ours, paper = [], [], []
+    for hz in (1.0, 10.0):
+        for group in ("lower", "upper"):
+            labels.append(f"{hz:g} Hz {group}")
+            ours.append([scores[f"hz{hz:g}_{fb}"]["tracking_rmse_n"][group] for fb in ("loadcell", "fused")])
+            paper.append(PAPER_TRACKING[hz][group])
+    x = np.arange(len(labels))
+    ours_arr = np.array(ours, dtype=float)
+    ax1.bar(x - 0.27, paper, 0.27, color="tab:orange", label="seed (measured)")
+    ax1.bar(x, ours_arr[:, 0], 0.27, color="tab:gray", label="twin, load-cell feedback")
+    ax1.bar(x + 0.27, ours_arr[:, 1], 0.27, color="tab:blue", label="twin, fused feedback")
+    ax1.set_xticks(x, labels, fontsize=7)
+    ax1.set_ylabel("tension tracking RMSE (N)")
+    ax1.legend(fontsize=7)
+    ax1.grid(alpha=0.3, axis="y")
+    fig.tight_layout()
+    return fig
+
+
+# --- artifacts ----------------------------------------------------------------------------------------
+def _table(res: TwinResult) -> pd.DataFrame:
+    cols: dict[str, np.ndarray] = {"t": res.t}
+    for name, arr in (("true", res.tension), ("desired", res.desired), *res.estimates.items(), ("volts", res.volts)):
+        for i in range(8):
+            cols[f"{name}_{i}"] = arr[:, i]
+    for label, arr in (("pose", res.pose), ("pose_ref", res.pose_ref), ("pose_fk", res.pose_fk)):
+        for j, dof in enumerate(DOFS):
+            cols[f"{label}_{dof}"] = arr[:, j]
+    return pd.DataFrame(cols)
+
+
+def _mcap(ctx: StageContext, res: TwinResult, fused_name: str) -> None:
+    step = max(1, int(round(1.0 / (MCAP_RATE_HZ * float(np.median(np.diff(res.t)))))))
+    with ctx.mcap() as log_:
+        for k in range(0, len(res.t), step):
+            t = float(res.t[k])
+            log_.write("/tension", "cdpr.Tensions", {
+                "timestamp": stamp(t), "true_n": res.tension[k].tolist(), "desired_n": res.desired[k].tolist(),
+                "loadcell_n": _clean(res.estimates["loadcell"][k].tolist()),
+                "encoder_n": _clean(res.estimates["encoder"][k].tolist()),
+                "fused_n": res.estimates[fused_name][k].tolist()}, t)
+            for topic, pose in (("/platform/pose", res.pose[k]), ("/platform/pose_fk", res.pose_fk[k]),
+                                ("/platform/pose_desired", res.pose_ref[k])):
+                log_.write(topic, "foxglove.PoseInFrame", {"timestamp": stamp(t), "frame_id": "world",
+                                                           "pose": fox_pose(pose[:3], rotation_rpy(pose[3:])[0])}, t)
+        for s in np.flatnonzero(np.isfinite(res.arrival_t)):
+            log_.write("/loadcell/sample", "cdpr.LoadCellSample",
+                       {"sample_time": stamp(float(res.sample_t[s])), "tension_n": _clean(res.samples[s].tolist())},
+                       float(res.arrival_t[s]))
+
+
+# --- stage --------------------------------------------------------------------------------------------
+@stage("fusion", reads=("rig", "sensors", "controller"), needs=("calibration", "trajectory"))
+def run(ctx: StageContext) -> dict:
+    scfg = OmegaConf.to_container(ctx.cfg.sensors, resolve=True)
+    rig_cfg = OmegaConf.to_container(ctx.cfg.rig, resolve=True)
+    ccfg = OmegaConf.to_container(ctx.cfg.controller, resolve=True)
+    rig = rig_from_dict(rig_cfg)  # type: ignore[arg-type]
+    model = PlatformModel(rig)
+    loadcells = _loadcells(ctx, scfg)  # type: ignore[arg-type]
+    try:
+        traj = Trajectory.from_frame(ctx.read_table("trajectory", "trajectory"))
+    except (KeyError, ValueError) as exc:
+        raise DataError(f"{ctx.input('trajectory') / 'trajectory.parquet'}: {exc}") from None
+    traj_name = ctx.metrics("trajectory").get("name", "")
+    home = np.r_[rig.home, 0.0, 0.0, 0.0]
+    ref = np.hstack([traj.pose + home, traj.vel, traj.acc])
+    if not np.all(np.isfinite(ref)):
+        raise DataError(f"{ctx.input('trajectory') / 'trajectory.parquet'}: non-finite samples")
+    base = _twin_params(scfg, rig_cfg)  # type: ignore[arg-type]
+    _check_stiffness(base, cable_lengths(rig, ref[:, :3], rotation_rpy(ref[:, 3:6])))
+
+    if scfg["desired_source"] == "model":
+        params = _controller_params(ccfg)  # type: ignore[arg-type]
+        profile, _ = model_profile(Plant(model, float(ccfg["plant_dt_s"])), make_controller(params, rig, model),
+                                   traj.t, ref)
+        if profile.failures:
+            log.warning("[fusion] the model run had %d QP failures (tensions held)", profile.failures)
+
+        def desired(update_hz: float):  # noqa: ANN202 - the same profile at every update rate
+            return profile
+    else:
+        def desired(update_hz: float):  # noqa: ANN202
+            c = make_controller(_controller_params(ccfg, rate_hz=update_hz), rig, model)  # type: ignore[arg-type]
+            c.reset()
+            return TwinFeedback(c)
+
+    primary = (float(scfg["update_hz"]), scfg["feedback"])
+    plan: dict[str, TwinParams] = {f"hz{hz:g}_{fb}": replace(base, update_hz=hz, feedback=fb)
+                                   for hz, fb in (*COMPARE, primary)}
+    cells = {"kgf": loadcells}
+    if scfg["ablation"]:
+        for hz in (1.0, 10.0):
+            plan[f"hz{hz:g}_loadcell_no_feedforward"] = replace(base, update_hz=hz, feedback="loadcell",
+                                                                feedforward="none")
+            plan[f"hz{hz:g}_loadcell_reset"] = replace(base, update_hz=hz, feedback="loadcell",
+                                                       pid=replace(base.pid, reset_on_update=True))
+        other = "N" if scfg["loadcell"]["noise_unit"] == "kgf" else "kgf"
+        cells = {scfg["loadcell"]["noise_unit"]: loadcells,
+                 other: replace(loadcells, noise_g=noise_grams(scfg["loadcell"]["noise_sigma"], other))}
+        plan[f"hz10_loadcell_noise_{other}"] = replace(base, update_hz=10.0, feedback="loadcell")
+    dyn = TwinDynamics(rig, model, base.motor, base.cable, base.sim_dt, int(round(base.tick / base.sim_dt)))
+    runs: dict[str, TwinResult] = {}
+    for name in ctx.progress(list(plan), "twin runs"):
+        p = plan[name]
+        cell = cells[name.rsplit("_", 1)[-1]] if "_noise_" in name else loadcells
+        runs[name] = simulate_twin(rig, model, desired(p.update_hz), cell, p, traj.t, ref,
+                                   ctx.rng(scfg["seed"]), dyn)
+        if not runs[name].completed:
+            log.warning("[fusion] run %s stopped at t = %.3f s (state non-finite or outside the frame)", name,
+                        runs[name].stop_time)
+    scores = {name: _score(res, plan[name], rig) for name, res in runs.items()}
+    pname = f"hz{primary[0]:g}_{primary[1]}"
+    if not runs[pname].completed:
+        raise StageError(f"fusion: twin state (run {pname}) non-finite or outside the frame at "
+                         f"t = {runs[pname].stop_time:.3f} s")
+
+    raw1, raw10, fused10 = (scores[n]["tracking_rmse_n"] for n in ("hz1_loadcell", "hz10_loadcell", "hz10_fused"))
+    order = _ratio(raw10, raw1)
+    reduction = {k: 100.0 * (1.0 - fused10[k] / raw10[k]) for k in ("lower", "upper")}
+    reduction["all"] = 100.0 * (1.0 - _overall(fused10) / _overall(raw10))
+    kal = {f"hz{hz:g}": scores[f"hz{hz:g}_loadcell"]["kalman_over_best_single"] for hz in (1.0, 10.0)}
+    metrics: dict[str, Any] = {
+        **scores[pname], "trajectory": traj_name, "desired_source": scfg["desired_source"],
+        "fusion_filter": base.fusion.mode, "noise_unit": scfg["loadcell"]["noise_unit"],
+        "paper_finding_10hz_worse": {"ratio_10hz_over_1hz": order,
+                                     "reproduced": bool(all(v is not None and v > 1 for v in order.values())),
+                                     "paper_ratio": _ratio(PAPER_TRACKING[10.0], PAPER_TRACKING[1.0])},
+        "raw_vs_fused_10hz": {"raw_tracking_rmse_n": raw10, "fused_tracking_rmse_n": fused10,
+                              "reduction_pct": reduction, "target_met": bool(reduction["all"] >= 30.0)},
+        "kalman_target": {"ratio_to_best_single": kal, "target": 0.6,
+                          "met": bool(all(v is not None and v <= 0.6 for v in kal.values()))},
+        "runs": scores,
+    }
+    if scfg["ablation"]:
+        metrics["noise_unit_consequence"] = {
+            unit: {k: scores[n]["tension_rmse_n"][k] for k in ("loadcell", "kalman")}
+            for unit, n in ((scfg["loadcell"]["noise_unit"], "hz10_loadcell"), (other, f"hz10_loadcell_noise_{other}"))}
+
+    fused_name = "kalman_per_cable" if base.fusion.mode == "per_cable" else "kalman_joint"
+    ctx.table("twin", _table(runs[pname]))
+    ctx.csv("runs", pd.json_normalize([{"run": n, **_clean(s)} for n, s in scores.items()]))
+    ctx.figure("fig_4_13", _fig_tensions(runs, rig), "Desired and measured cable tension of the twin, 1 Hz and "
+               "10 Hz desired-tension updates, PID on the low-passed load cell (cf. Fig. 4.13; red: lower, blue: "
+               "upper cables)")
+    ctx.figure("fig_4_15", _fig_states(runs), "Desired (solid) and actual (dashed) platform state of the twin, "
+               "1 Hz and 10 Hz updates (cf. Fig. 4.15)")
+    compare = {n: scores[n] for n in ("hz1_loadcell", "hz10_loadcell", "hz10_fused", "hz1_fused")}
+    ctx.figure("fusion_estimators", _fig_estimators(runs[pname], compare, int(np.flatnonzero(~rig.upper)[0])),
+               "Tension estimators against the true twin tension: load cell alone, encoder alone (elastic FK), "
+               "complementary and Kalman filters (seed §4.3 proposal); RMSE per run")
+    ctx.figure("fusion_feedback", _fig_feedback(runs, scores, rig), "PID feedback on the raw (low-passed) load cell "
+               "vs on the Kalman estimate; tracking RMSE beside the seed's measured values (§4.2.4)")
+    _mcap(ctx, runs[pname], fused_name)
+    return _clean(metrics)

@@ -1,0 +1,381 @@
+"""S4 stage: Model S4 statics (6.4)–(6.8), SEA (6.1)–(6.3), motor check, and the Pinocchio equilibrium."""
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+from omegaconf import OmegaConf
+
+from pipeline.mcap_log import pose, quat_xyzw, stamp, vec3
+from pipeline.runner import StageContext, stage
+from pipeline.s4.geometry import S4Params, arm_angle_for_pipe, params_from_dict
+from pipeline.s4.model import S4Model, build_model, configuration, frame_tree, paper_masses, split_masses
+from pipeline.s4.motors import MotorCheck
+from pipeline.s4.pinocchio_statics import Sweep, relative_gap, sweep
+from pipeline.s4.sea import (SeaRig, expected_reading, measured_torque, nrmse, published_line,
+                             saturation_deflection, sea_torque)
+from pipeline.s4.spring import TorsionSpring, readings, solve_for, spring_rate
+from pipeline.s4.statics import half_statics, pitch_statics, roll_statics
+
+
+def _grid_deg(top: float, step: float) -> np.ndarray:
+    return np.linspace(0.0, top, max(2, int(round(top / step)) + 1))
+
+
+def _mnm(x: np.ndarray | float) -> Any:
+    return np.asarray(x) * 1e3
+
+
+def _maxima(p: S4Params, theta: np.ndarray, phi: np.ndarray) -> dict[str, float]:
+    st, rl = pitch_statics(p, theta), roll_statics(p, phi)
+    return {"mass_kg": p.mass, "tau_drive_max_mNm": float(_mnm(st.tau_drive.max())),
+            "tau_sea_max_mNm": float(_mnm(st.tau_sea.max())), "tau_control_max_mNm": float(_mnm(rl.tau_control.max())),
+            "theta_at_tau_sea_max_deg": float(np.degrees(theta[np.argmax(st.tau_sea)])),
+            "phi_at_tau_control_max_deg": float(np.degrees(phi[np.argmax(rl.tau_control)]))}
+
+
+def _sea_readings(p: S4Params, p_paper: S4Params, theta: np.ndarray) -> list[dict[str, Any]]:
+    """τ_s max under the readings of (6.5) a reader might use, at both masses."""
+    out = []
+    for q in (p, p_paper):
+        for name, c5_radius, params in (
+                ("(6.5) as printed, c5 with r_c as in (6.4)", None, q),
+                ("c5 = l/2 + r_d cos β (unsubscripted r read as r_d)", q.drive_radius, q),
+                ("(6.5) with d2, d3 from the other dimensions", None, q.with_geometric_levers())):
+            out.append({"reading": name, "mass_kg": q.mass,
+                        "tau_sea_max_mNm": float(_mnm(pitch_statics(params, theta, c5_radius).tau_sea.max()))})
+    return out
+
+
+def _spring(s4: dict[str, Any]) -> tuple[dict[str, Any], pd.DataFrame]:
+    c = s4["spring"]
+    spring = TorsionSpring(c["youngs_modulus_pa"], c["wire_diameter_m"], c["mean_diameter_m"], c["coils"],
+                           c["leg_length_m"])
+    paper = c["paper_rate_Nm_per_rad"]
+    rows = [{"reading": r.name, "rate_Nm_per_rad": r.rate, "vs_paper_pct": 100 * (r.rate / paper - 1)}
+            for r in readings(spring)]
+    fits = {name: solve_for(spring, name, paper) for name in
+            ("youngs_modulus", "wire_diameter", "mean_diameter", "coils", "leg_length")}
+    formula = spring_rate(spring)
+    closest = min(rows, key=lambda r: abs(r["vs_paper_pct"]))
+    return ({"paper_Nm_per_rad": paper, "formula_Nm_per_rad": formula, "formula_vs_paper_pct": 100 * (formula / paper - 1),
+             "readings": rows, "closest_reading": closest["reading"], "closest_rate_Nm_per_rad": closest["rate_Nm_per_rad"],
+             "single_input_for_paper_rate": fits},
+            pd.DataFrame(rows))
+
+
+def _sea(s4: dict[str, Any], spring: dict[str, Any]) -> tuple[dict[str, Any], pd.DataFrame]:
+    c = s4["sea"]
+    rate = spring["paper_Nm_per_rad"] if c["rate"] == "paper" else spring["formula_Nm_per_rad"]
+    stall = c["stall_torque_Nm"]
+    fs = c["force_sensor"]
+    sensor = published_line(fs["a"], fs["b"], fs["rmse_kg"])
+    g = s4["gravity"]
+    defl = np.radians(np.linspace(0.0, c["deflection_max_deg"], 71))
+    fit_range = math.radians(c["fit_range_deg"])
+    table = {"deflection_deg": np.degrees(defl),
+             "tau_paper_rate_Nm": sea_torque(defl, spring["paper_Nm_per_rad"], stall),
+             "tau_formula_rate_Nm": sea_torque(defl, spring["formula_Nm_per_rad"], stall)}
+    torque = sea_torque(defl, rate, stall)
+    rigs = {}
+    for key in ("type_a", "type_b"):
+        r = c[key]
+        rig = SeaRig(key, r["arm_length_m"], math.radians(r["initial_arm_angle_deg"]))
+        raw = np.round(expected_reading(torque, sensor, rig, g))      # integer counts, as the load cell reports
+        back = measured_torque(raw, sensor, rig, g)
+        table[f"{key}_reading_counts"] = raw
+        table[f"{key}_tau_m_Nm"] = back
+        torque_range = rate * fit_range   # range of the estimated torque over the fit range (from 0)
+        rigs[key] = {"arm_length_m": rig.arm_length, "initial_arm_angle_deg": r["initial_arm_angle_deg"],
+                     "lever_m": rig.lever, "paper_rmse_Nm": r["paper_rmse_Nm"],
+                     "nrmse_pct": 100 * nrmse(r["paper_rmse_Nm"], torque_range),
+                     "sensor_rmse_Nm": sensor.rmse_x * g * rig.lever,
+                     "sensor_share_of_rmse_pct": 100 * sensor.rmse_x * g * rig.lever / r["paper_rmse_Nm"]
+                     if r["paper_rmse_Nm"] > 0 else 0.0,
+                     "round_trip_max_error_Nm": float(np.max(np.abs(back - torque)))}
+    metrics = {"rate_used": c["rate"], "rate_Nm_per_rad": rate, "stall_torque_Nm": stall,
+               "saturation_deflection_deg": math.degrees(saturation_deflection(rate, stall)),
+               "torque_at_fit_range_Nm": rate * fit_range, "fit_range_deg": c["fit_range_deg"],
+               "stall_share_at_fit_range_pct": 100 * rate * fit_range / stall,
+               "force_sensor": {"a": sensor.a, "b": sensor.b, "rmse_kg": sensor.rmse_x, "rmse_counts": sensor.rmse,
+                                "raw_data_in_seed": False,
+                                "note": "only the fitted a, b and RMSE are published (§6.1.2, Fig. 6.7b plot)"},
+               "type_a": rigs["type_a"], "type_b": rigs["type_b"]}
+    return metrics, pd.DataFrame(table)
+
+
+def _pin_sweeps(m: S4Model, theta: np.ndarray, phi: np.ndarray, diameter: float) -> tuple[Sweep, Sweep]:
+    return sweep(m, theta, np.zeros_like(theta), diameter), sweep(m, np.zeros_like(phi), phi, diameter)
+
+
+def _comparison(p: S4Params, pitch: Sweep, roll: Sweep) -> dict[str, float]:
+    """Pinocchio (paper masses) against the closed forms, per quantity: max gap / max |closed form|."""
+    st, rl = pitch_statics(p, pitch.theta), roll_statics(p, roll.phi)
+    down, up = half_statics(p, pitch.theta, -1), half_statics(p, pitch.theta, 1)
+    return {
+        "tau_drive": max(relative_gap(pitch.tau_drive[:, k], st.tau_drive) for k in (0, 1)),
+        "tau_control": max(relative_gap(roll.tau_control[:, k], rl.tau_control) for k in (0, 1)),
+        "r1": relative_gap(pitch.r_drive[:, 0], st.r1), "r3": relative_gap(pitch.r_control[:, 0], st.r3),
+        "r2_uphill": relative_gap(pitch.r_drive[:, 1], up.r_drive),
+        "r4_uphill": relative_gap(pitch.r_control[:, 1], up.r_control),
+        "tau_sea_downhill": relative_gap(pitch.tau_sea[:, 0], down.tau_sea),
+        "tau_sea_uphill": relative_gap(pitch.tau_sea[:, 1], up.tau_sea)}
+
+
+def _pitch_table(p: S4Params, p_paper: S4Params, theta: np.ndarray, pin_pt: Sweep, pin_dist: Sweep) -> pd.DataFrame:
+    st, sp = pitch_statics(p, theta), pitch_statics(p_paper, theta)
+    down, up = half_statics(p, theta, -1), half_statics(p, theta, 1)
+    return pd.DataFrame({
+        "theta_deg": np.degrees(theta), "F_N": st.traction, "R1_N": st.r1, "R3_N": st.r3,
+        "tau_w_mNm": _mnm(st.tau_drive), "tau_s_mNm": _mnm(st.tau_sea),
+        "tau_w_paper_mass_mNm": _mnm(sp.tau_drive), "tau_s_paper_mass_mNm": _mnm(sp.tau_sea),
+        "tau_s_c5_rd_mNm": _mnm(pitch_statics(p, theta, p.drive_radius).tau_sea),
+        "R2_uphill_N": up.r_drive, "R4_uphill_N": up.r_control,
+        "tau_sea_arm_downhill_mNm": _mnm(down.tau_sea), "tau_sea_arm_uphill_mNm": _mnm(up.tau_sea),
+        "pin_tau_w_mNm": _mnm(pin_pt.tau_drive[:, 0]), "pin_R1_N": pin_pt.r_drive[:, 0],
+        "pin_R3_N": pin_pt.r_control[:, 0], "pin_R2_N": pin_pt.r_drive[:, 1], "pin_R4_N": pin_pt.r_control[:, 1],
+        "pin_tau_sea_1_mNm": _mnm(pin_pt.tau_sea[:, 0]), "pin_tau_sea_2_mNm": _mnm(pin_pt.tau_sea[:, 1]),
+        "dist_tau_w_mNm": _mnm(pin_dist.tau_drive[:, 0]), "dist_R1_N": pin_dist.r_drive[:, 0],
+        "dist_R3_N": pin_dist.r_control[:, 0], "dist_R2_N": pin_dist.r_drive[:, 1],
+        "dist_R4_N": pin_dist.r_control[:, 1],
+        "dist_tau_sea_1_mNm": _mnm(pin_dist.tau_sea[:, 0]), "dist_tau_sea_2_mNm": _mnm(pin_dist.tau_sea[:, 1])})
+
+
+def _roll_table(p: S4Params, p_paper: S4Params, phi: np.ndarray, pin_pt: Sweep, pin_dist: Sweep) -> pd.DataFrame:
+    rl, rp = roll_statics(p, phi), roll_statics(p_paper, phi)
+    return pd.DataFrame({
+        "phi_deg": np.degrees(phi), "F3_N": rl.tangential, "tau_c_mNm": _mnm(rl.tau_control),
+        "tau_c_paper_mass_mNm": _mnm(rp.tau_control), "pin_tau_c_mNm": _mnm(pin_pt.tau_control[:, 0]),
+        "dist_tau_c_mNm": _mnm(pin_dist.tau_control[:, 0]),
+        "unbalanced_roll_moment_Nm": pin_pt.unbalanced[:, 0]})
+
+
+def _fig_6_13(pitch: pd.DataFrame, roll: pd.DataFrame, p: S4Params, p_paper: S4Params) -> plt.Figure:
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(12, 4.5), gridspec_kw={"width_ratios": [3, 2]})
+    r90 = roll[roll.phi_deg <= 90 + 1e-9]
+    for suffix, mass, style in (("", p.mass, "-"), ("_paper_mass", p_paper.mass, "--")):
+        ax.plot(pitch.theta_deg, pitch[f"tau_w{suffix}_mNm"], style, color="C0", label=f"τ_w(θ), m = {mass:.2f} kg")
+        ax.plot(pitch.theta_deg, pitch[f"tau_s{suffix}_mNm"], style, color="C1", label=f"τ_s(θ) (6.5), m = {mass:.2f} kg")
+        ax.plot(r90.phi_deg, r90[f"tau_c{suffix}_mNm"], style, color="C2", label=f"τ_c(φ), m = {mass:.2f} kg")
+    ax.plot([90, 90, 90], [220.73, 488.66, 149.24], "k*", ms=9, label="paper maxima (§6.2)")
+    ax.set_xlabel("pitch θ (roll φ) angle (deg)")
+    ax.set_ylabel("required torque (mN·m)")
+    ax.set_title("Required motor torques (cf. Fig. 6.13)", fontsize=10)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    ax2.plot(roll.phi_deg, roll.tau_c_mNm, color="C2", label=f"τ_c (6.8), m = {p.mass:.2f} kg")
+    ax2.plot(roll.phi_deg, roll.pin_tau_c_mNm, ":", color="k", label="Pinocchio")
+    ax2.set_xlabel("roll φ (deg)")
+    ax2.set_ylabel("control-wheel torque (mN·m)")
+    ax2.set_title("Roll to 180° (roll test §6.3.1)", fontsize=10)
+    ax2.grid(alpha=0.3)
+    ax2.legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+def _fig_sea(sea: pd.DataFrame, metrics: dict[str, Any]) -> plt.Figure:
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.2), sharey=True)
+    for ax, key, title in zip(axes, ("type_a", "type_b"), ("(a) Type A", "(b) Type B")):
+        ax.plot(sea.deflection_deg, sea.tau_paper_rate_Nm, "r-", label=f"(6.1), k = {metrics['paper_rate']:.4f} (paper)")
+        ax.plot(sea.deflection_deg, sea.tau_formula_rate_Nm, "b--", label=f"(6.1), k = {metrics['formula_rate']:.4f} ((6.2))")
+        ax.axhline(metrics["stall"], color="k", lw=0.8, ls=":", label=f"servo stall {metrics['stall']:.4f} N·m")
+        ax.axvline(metrics["fit_range"], color="grey", lw=0.8, ls="-.", label="30°: plateau seen in the tests")
+        ax.set_title(f"{title}: estimated SEA torque vs deflection (cf. Fig. 6.9)", fontsize=9)
+        ax.set_xlabel("torsion-spring deflection (deg)")
+        ax.grid(alpha=0.3)
+        right = ax.twinx()
+        right.plot(sea.deflection_deg, sea[f"{key}_reading_counts"] / 1e3, color="C2", lw=0.8, alpha=0.6)
+        right.set_ylabel("load-cell reading via (4.1), ×10³ counts", fontsize=8, color="C2")
+    axes[0].set_ylabel("torque (N·m)")
+    axes[0].legend(fontsize=7, loc="upper left")
+    fig.tight_layout()
+    return fig
+
+
+def _fig_pinocchio(pitch: pd.DataFrame) -> plt.Figure:
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(12, 4.2))
+    t = pitch.theta_deg
+    ax.plot(t, pitch.tau_s_mNm, "C1-", label="τ_s as printed (6.5)")
+    ax.plot(t, pitch.tau_sea_arm_downhill_mNm, "C0-", label="arm free body, downhill SEA (closed form)")
+    ax.plot(t, pitch.tau_sea_arm_uphill_mNm, "C2-", label="arm free body, uphill SEA (closed form)")
+    ax.plot(t, pitch.pin_tau_sea_1_mNm, "k:", label="Pinocchio, point mass (paper)")
+    ax.plot(t, pitch.pin_tau_sea_2_mNm, "k:")
+    ax.plot(t, pitch.dist_tau_sea_1_mNm, "C0--", label="Pinocchio, distributed mass, downhill")
+    ax.plot(t, pitch.dist_tau_sea_2_mNm, "C2--", label="Pinocchio, distributed mass, uphill")
+    ax.set_xlabel("pipe tilt θ (deg)")
+    ax.set_ylabel("SEA torque (mN·m, > 0 presses the wheel on the wall)")
+    ax.set_title("SEA torque: (6.5) vs the arm's own free body", fontsize=10)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    for col, style, label in (("R1_N", "C0-", "R1 (6.5)"), ("R3_N", "C1-", "R3 (6.5)"),
+                              ("pin_R1_N", "k:", "Pinocchio R1, R3"), ("dist_R1_N", "C0--", "distributed R1"),
+                              ("dist_R3_N", "C1--", "distributed R3")):
+        ax2.plot(t, pitch[col], style, label=label)
+    ax2.plot(t, pitch.pin_R3_N, "k:")
+    ax2.axhline(0, color="k", lw=0.6)
+    ax2.set_xlabel("pipe tilt θ (deg)")
+    ax2.set_ylabel("wall reaction (N, < 0: the wall would have to pull)")
+    ax2.set_title("Downhill-half reactions", fontsize=10)
+    ax2.grid(alpha=0.3)
+    ax2.legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+def _write_mcap(ctx: StageContext, m: S4Model, s4: dict[str, Any]) -> int:
+    """Frames of the model over a θ sweep (φ = 0), then a φ sweep (θ = 0), plus a simple scene."""
+    sw, p, diameter = s4["sweep"], m.params, s4["pipe"]["diameter_m"]
+    poses = [(th, 0.0) for th in _grid_deg(sw["theta_max_deg"], sw["mcap_step_deg"])]
+    poses += [(0.0, ph) for ph in _grid_deg(sw["phi_max_deg"], sw["mcap_step_deg"])]
+    eye = np.eye(3)
+    rot_x = np.array([[0, 0, 1.0], [0, 1.0, 0], [-1.0, 0, 0]])    # foxglove cylinder axis z → pipe x
+    rot_y = np.array([[1.0, 0, 0], [0, 0, 1.0], [0, -1.0, 0]])    # cylinder axis z → wheel axis y
+    white, grey = {"r": 0.7, "g": 0.7, "b": 0.75, "a": 0.25}, {"r": 0.3, "g": 0.3, "b": 0.35, "a": 1.0}
+    orange, blue = {"r": 0.95, "g": 0.55, "b": 0.1, "a": 1.0}, {"r": 0.1, "g": 0.45, "b": 0.9, "a": 1.0}
+    with ctx.mcap() as log:
+        for k, (th_deg, ph_deg) in enumerate(poses):
+            t = 0.1 * k
+            th, ph = math.radians(th_deg), math.radians(ph_deg)
+            q = configuration(m, th, ph, diameter)
+            ts = stamp(t)
+            tfs = [{"timestamp": ts, "parent_frame_id": "world", "child_frame_id": "pipe", "translation": vec3(0, 0, 0),
+                    "rotation": quat_xyzw(np.array([[math.cos(th), 0, -math.sin(th)], [0, 1, 0],
+                                                    [math.sin(th), 0, math.cos(th)]]))}]
+            tfs += [{"timestamp": ts, "parent_frame_id": parent, "child_frame_id": child,
+                     "translation": vec3(*M.translation), "rotation": quat_xyzw(M.rotation)}
+                    for parent, child, M in frame_tree(m, q)]
+            log.write("/s4/tf", "foxglove.FrameTransforms", {"transforms": tfs}, t)
+
+            def entity(frame: str, eid: str, **shapes: list[dict[str, Any]]) -> dict[str, Any]:
+                base = {"timestamp": ts, "frame_id": frame, "id": eid, "lifetime": {"sec": 0, "nsec": 0},
+                        "frame_locked": True, "metadata": [], "arrows": [], "cubes": [], "spheres": [],
+                        "cylinders": [], "lines": [], "triangles": [], "texts": [], "models": []}
+                return {**base, **shapes}
+
+            ents = [entity("pipe", "pipe", cylinders=[{"pose": pose(np.zeros(3), rot_x), "bottom_scale": 1.0,
+                                                      "top_scale": 1.0, "color": white,
+                                                      "size": vec3(diameter, diameter, 0.5)}]),
+                    entity("half_2", "body", cubes=[{"pose": pose(np.zeros(3), eye), "color": grey,
+                                                     "size": vec3(p.body_length, 0.05, 0.02)}])]
+            for i in (1, 2):
+                ents.append(entity(f"drive_{i}", f"drive_wheel_{i}", cylinders=[{
+                    "pose": pose(np.zeros(3), rot_y), "bottom_scale": 1.0, "top_scale": 1.0, "color": orange,
+                    "size": vec3(2 * p.drive_radius, 2 * p.drive_radius, 0.02)}]))
+                ents.append(entity(f"control_{i}", f"control_wheel_{i}", cylinders=[{
+                    "pose": pose(np.zeros(3), rot_x), "bottom_scale": 1.0, "top_scale": 1.0, "color": blue,
+                    "size": vec3(2 * p.control_radius, 2 * p.control_radius, 0.015)}]))
+                ents.append(entity(f"sea_{i}", f"arm_{i}", lines=[{
+                    "type": 0, "pose": pose(np.zeros(3), eye), "thickness": 0.008, "scale_invariant": False,
+                    "points": [vec3(0, 0, 0), vec3(*m.model.jointPlacements[m.joint(f"drive_{i}")].translation)],
+                    "color": grey, "colors": [], "indices": []}]))
+            log.write("/s4/scene", "foxglove.SceneUpdate", {"deletions": [], "entities": ents}, t)
+            st, rl = pitch_statics(p, np.array([th])), roll_statics(p, np.array([ph]))
+            log.write("/s4/statics", "s4.Statics", {"theta_deg": th_deg, "phi_deg": ph_deg,
+                                                    "tau_w_mNm": float(_mnm(st.tau_drive[0])),
+                                                    "tau_s_mNm": float(_mnm(st.tau_sea[0])),
+                                                    "tau_c_mNm": float(_mnm(rl.tau_control[0]))}, t)
+    return len(poses)
+
+
+@stage("s4", reads=("s4",))
+def run(ctx: StageContext) -> dict:
+    s4 = OmegaConf.to_container(ctx.cfg.s4, resolve=True)
+    p = params_from_dict(s4)
+    p_paper = p.with_mass(s4["paper_mass"])
+    diameter = s4["pipe"]["diameter_m"]
+    theta = np.radians(_grid_deg(s4["sweep"]["theta_max_deg"], s4["sweep"]["step_deg"]))
+    phi = np.radians(_grid_deg(s4["sweep"]["phi_max_deg"], s4["sweep"]["step_deg"]))
+
+    main, paper_check = _maxima(p, theta, phi), _maxima(p_paper, theta, phi)
+    point = build_model(p, paper_masses(p.mass))
+    d = s4["distribution"]
+    dist = build_model(p, split_masses(p.mass, d["arm_frac"], d["drive_frac"], d["control_frac"],
+                                       d["body_width_m"], d["body_height_m"]))
+    pin_pitch, pin_roll = _pin_sweeps(point, theta, phi, diameter)
+    dist_pitch, dist_roll = _pin_sweeps(dist, theta, phi, diameter)
+    gaps = _comparison(p, pin_pitch, pin_roll)
+
+    pitch = _pitch_table(p, p_paper, theta, pin_pitch, dist_pitch)
+    roll = _roll_table(p, p_paper, phi, pin_roll, dist_roll)
+    ctx.csv("pitch", pitch)
+    ctx.csv("roll", roll)
+    spring, spring_table = _spring(s4)
+    ctx.csv("spring_readings", spring_table)
+    sea, sea_table = _sea(s4, spring)
+    ctx.csv("sea", sea_table)
+
+    geometric = p.with_geometric_levers()
+    identity = pitch_statics(geometric, theta).tau_sea - 2 * geometric.c2 * pitch_statics(geometric, theta).traction
+    sea_arm_max = float(np.max(np.abs(pitch[["tau_sea_arm_downhill_mNm", "tau_sea_arm_uphill_mNm"]].to_numpy())))
+    dist_sea_max = float(np.max(np.abs(pitch[["dist_tau_sea_1_mNm", "dist_tau_sea_2_mNm"]].to_numpy())))
+    m_rated = s4["motors"]
+    checks = [
+        MotorCheck("driving wheel DC motor", main["tau_drive_max_mNm"] / 1e3, m_rated["drive_rated_mNm"] / 1e3),
+        MotorCheck("control wheel DC motor", main["tau_control_max_mNm"] / 1e3, m_rated["control_rated_mNm"] / 1e3),
+        MotorCheck("SEA servo, τ_s (6.5)", main["tau_sea_max_mNm"] / 1e3, m_rated["servo_max_mNm"] / 1e3),
+        MotorCheck("SEA servo, arm free body, distributed mass", dist_sea_max / 1e3, m_rated["servo_max_mNm"] / 1e3),
+        MotorCheck("torsion spring, τ_s (6.5)", main["tau_sea_max_mNm"] / 1e3, m_rated["spring_max_mNm"] / 1e3),
+        MotorCheck("SEA servo vs spring maximum", m_rated["spring_max_mNm"] / 1e3, m_rated["servo_max_mNm"] / 1e3)]
+    motors = [c.record() for c in checks]
+    ctx.csv("motors", pd.DataFrame(motors))
+
+    ctx.figure("fig_6_13", _fig_6_13(pitch, roll, p, p_paper),
+               f"Required driving-wheel, SEA and control-wheel torques over pitch θ and roll φ, m = {p.mass:.2f} kg "
+               f"(solid) and {p_paper.mass:.2f} kg (dashed), stars: the paper's maxima (cf. Fig. 6.13)")
+    ctx.figure("fig_6_9", _fig_sea(sea_table, {"paper_rate": spring["paper_Nm_per_rad"],
+                                               "formula_rate": spring["formula_Nm_per_rad"],
+                                               "stall": sea["stall_torque_Nm"], "fit_range": sea["fit_range_deg"]}),
+               "Estimated SEA torque (6.1) with the servo-stall cap, Type A and B, and the load-cell reading "
+               "(4.1) it implies; model curves only — the seed publishes no test data (cf. Fig. 6.9)")
+    ctx.figure("fig_s4_pinocchio", _fig_pinocchio(pitch),
+               "SEA torque and wall reactions over θ: (6.5) as printed vs the arm free body (closed form and "
+               "Pinocchio), with the paper's point mass and with a distributed mass (not a seed figure)")
+    n_poses = _write_mcap(ctx, point, s4)
+
+    alpha_pipe = math.degrees(arm_angle_for_pipe(p, diameter))
+    return {
+        **{k: main[k] for k in ("mass_kg", "tau_drive_max_mNm", "tau_sea_max_mNm", "tau_control_max_mNm")},
+        "spring_rate_Nm_per_rad": spring["formula_Nm_per_rad"],
+        "pinocchio_max_rel_diff": max(gaps.values()),
+        "motors": motors,
+        "gravity_mps2": p.gravity,
+        "theta_at_tau_sea_max_deg": main["theta_at_tau_sea_max_deg"],
+        "phi_at_tau_control_max_deg": main["phi_at_tau_control_max_deg"],
+        "tau_control_at_phi_max_mNm": float(roll.tau_c_mNm.iloc[-1]),
+        "paper_mass_check": paper_check,
+        "tau_sea_readings": _sea_readings(p, p_paper, theta),
+        "reactions": {"r1_min_N": float(pitch.R1_N.min()), "r3_min_N": float(pitch.R3_N.min()),
+                      "r1_sign_change_deg": float(math.degrees(math.atan2(p.c5, p.d2))),
+                      "r1_equals_r3_at_90deg": bool(abs(pitch.R1_N.iloc[-1] - pitch.R3_N.iloc[-1]) < 1e-9)},
+        "geometry_check": {"arm_angle_deg": math.degrees(p.arm_angle), "arm_angle_for_pipe_deg": alpha_pipe,
+                           "pipe_diameter_m": diameter, "wheel_span_m": p.span,
+                           "d2_table_m": p.d2, "d2_geometric_m": p.d2_geometric,
+                           "d3_table_m": p.d3, "d3_geometric_m": p.d3_geometric},
+        "pinocchio": {
+            "rel_diff": gaps,
+            "tau_sea_printed_minus_2c2F_max_mNm": float(np.max(np.abs(_mnm(identity)))),
+            "tau_sea_arm_max_abs_mNm": sea_arm_max,
+            "tau_sea_arm_max_abs_pinocchio_mNm": float(np.max(np.abs(_mnm(pin_pitch.tau_sea)))),
+            "unbalanced_roll_moment_max_Nm": float(pin_roll.unbalanced.max()),
+            "distributed": {
+                "masses_kg": {"body": dist.masses.body, "arm_each": dist.masses.arm,
+                              "drive_each": dist.masses.drive, "control_each": dist.masses.control,
+                              "total": dist.masses.total},
+                "tau_sea_max_abs_mNm": dist_sea_max,
+                "tau_sea_change_vs_point_mass_mNm": float(np.max(np.abs(
+                    _mnm(dist_pitch.tau_sea - pin_pitch.tau_sea)))),
+                "tau_drive_max_mNm": float(_mnm(dist_pitch.tau_drive.max())),
+                "tau_control_max_mNm": float(_mnm(dist_roll.tau_control.max())),
+                "r1_change_max_N": float(np.max(np.abs(dist_pitch.r_drive - pin_pitch.r_drive))),
+                "r3_change_max_N": float(np.max(np.abs(dist_pitch.r_control - pin_pitch.r_control)))}},
+        "spring": spring,
+        "sea": sea,
+        "mcap_poses": n_poses,
+    }

@@ -1,0 +1,163 @@
+"""Trajectory stage (seed §4.1.1): the desired platform motion — periodic (Table 4.1) or the FFG-7 ship model.
+
+Writes trajectory.parquet (the contract table), components.parquet (ship model: the wave components that
+reproduce the run exactly), trajectory.mcap (desired pose in "world" and a plot channel, ~100 Hz), the
+Fig. 4.3-style plot, the envelope against the paper, and metrics: peak-to-peak ranges (the NRMSE normaliser
+of Table 4.2) and the share of poses the workspace checks (pipeline.rig.workspace) find feasible.
+"""
+from __future__ import annotations
+
+import csv
+import logging
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+from omegaconf import OmegaConf
+
+from pipeline.artifacts import ROOT
+from pipeline.errors import StageError
+from pipeline.mcap_log import pose as fox_pose
+from pipeline.mcap_log import stamp
+from pipeline.motion import DOFS, generate
+from pipeline.motion.params import RANGE_KEYS
+from pipeline.motion.trajectory import Trajectory, intervals
+from pipeline.rig.geometry import rig_from_dict
+from pipeline.rig.kinematics import rotation_rpy
+from pipeline.rig.workspace import check_poses
+from pipeline.runner import StageContext, stage
+
+log = logging.getLogger(__name__)
+PAPER = ROOT / "data" / "paper" / "trajectory.csv"
+LOG_RATE_HZ = 100.0  # MCAP and workspace checks: every step-th sample, step = round(1 / (rate · dt))
+MAX_INTERVALS = 50   # infeasible time ranges listed in metrics.json (all are counted)
+UNITS = np.array([1.0, 1.0, 1.0, *[np.rad2deg(1.0)] * 3])  # SI → m, m, m, deg, deg, deg
+
+
+def _per_dof(values: np.ndarray, per: str = "") -> dict[str, float]:
+    """Six SI values as {surge_m, …, yaw_deg} (``per`` = "_s" for rates, "_s2" for second rates)."""
+    return {k + per: float(v) for k, v in zip(RANGE_KEYS, np.asarray(values) * UNITS)}
+
+
+def _check_finite(traj: Trajectory) -> None:
+    for name, arr in (("pose", traj.pose), ("velocity", traj.vel), ("acceleration", traj.acc)):
+        bad = ~np.isfinite(arr)
+        if bad.any():
+            i, j = np.argwhere(bad)[0]
+            raise StageError(f"trajectory {name} {DOFS[j]}: non-finite at t = {traj.t[i]:.3f} s")
+
+
+def _paper_ranges(metrics: dict) -> dict[str, float]:
+    """The paper's peak-to-peak values (first data/paper/trajectory.csv row range.* per DOF) for this run."""
+    out: dict[str, float] = {}
+    with PAPER.open() as f:
+        for row in csv.DictReader(f):
+            pairs = [p.split("=", 1) for p in (row.get("match") or "").split(";") if p]
+            if row["metric"].startswith("range.") and all(str(metrics.get(k)) == v for k, v in pairs):
+                out.setdefault(row["metric"].removeprefix("range."), float(row["paper"]))
+    return out
+
+
+def _fig_motion(traj: Trajectory, bad: list[tuple[float, float]]):
+    fig, axes = plt.subplots(3, 2, figsize=(11, 7), sharex=True)
+    labels = ["surge (cm)", "sway (cm)", "heave (cm)", "roll (°)", "pitch (°)", "yaw (°)"]
+    shown = traj.pose * np.array([100, 100, 100, *[np.rad2deg(1.0)] * 3])
+    for j, ax in enumerate(axes.T.flat):
+        ax.plot(traj.t, shown[:, j], lw=1)
+        for a, b in bad:
+            ax.axvspan(a, b, color="red", alpha=0.15, lw=0)
+        ax.set_ylabel(labels[j])
+        ax.grid(alpha=0.3)
+    for ax in axes[-1]:
+        ax.set_xlabel("time (s)")
+    fig.suptitle(f"Desired platform motion: {traj.name}" + (" (red: outside the workspace)" if bad else ""))
+    fig.tight_layout()
+    return fig
+
+
+def _fig_envelope(name: str, ranges: dict[str, float], linear: dict[str, float] | None,
+                  paper: dict[str, float]):
+    fig, (ax_t, ax_r) = plt.subplots(1, 2, figsize=(10, 3.8))
+    series = [(name, ranges)] + ([("linear theory (gain 1)", linear)] if linear else []) + \
+             ([("paper (Table 4.1 / 4.2)", paper)] if paper else [])
+    width = 0.8 / len(series)
+    for ax, keys, scale, unit in ((ax_t, RANGE_KEYS[:3], 100.0, "cm"), (ax_r, RANGE_KEYS[3:], 1.0, "°")):
+        x = np.arange(3)
+        for i, (label, values) in enumerate(series):
+            ax.bar(x + (i - (len(series) - 1) / 2) * width, [values.get(k, np.nan) * scale for k in keys],
+                   width, label=label)
+        ax.set_xticks(x, [k.rsplit("_", 1)[0] for k in keys])
+        ax.set_ylabel(f"peak-to-peak ({unit})")
+        ax.grid(axis="y", alpha=0.3)
+    ax_t.legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def _write_mcap(ctx: StageContext, traj: Trajectory, home: np.ndarray, step: int) -> None:
+    idx = np.arange(0, traj.t.size, step)
+    R = rotation_rpy(traj.pose[idx, 3:])
+    with ctx.mcap() as log_file:
+        for n, i in enumerate(idx):
+            t = float(traj.t[i])
+            log_file.write("/trajectory/desired_pose", "foxglove.PoseInFrame",
+                           {"timestamp": stamp(t), "frame_id": "world",
+                            "pose": fox_pose(home + traj.pose[i, :3], R[n])}, t)
+            log_file.write("/trajectory/plot", "cdpr.TrajectoryPlot",
+                           {"t": t, **_per_dof(traj.pose[i])}, t)
+
+
+@stage("trajectory", reads=("trajectory", "rig", "workspace"))
+def run(ctx: StageContext) -> dict:
+    params = OmegaConf.to_container(ctx.cfg.trajectory, resolve=True)
+    gen = generate(params)  # type: ignore[arg-type]
+    traj = gen.trajectory
+    _check_finite(traj)
+    ctx.table("trajectory", traj.to_frame())
+    if gen.components is not None:
+        ctx.table("components", gen.components.to_frame())
+
+    rig = rig_from_dict(OmegaConf.to_container(ctx.cfg.rig, resolve=True))  # type: ignore[arg-type]
+    step = max(1, int(round(1.0 / (LOG_RATE_HZ * params["dt_s"]))))
+    idx = np.arange(0, traj.t.size, step)
+    checks = check_poses(rig, rig.home + traj.pose[idx, :3], rotation_rpy(traj.pose[idx, 3:]))
+    feasible = checks["feasible"]
+    bad = intervals(traj.t[idx], ~feasible)
+    if bad:
+        spans = ", ".join(f"{a:.2f}–{b:.2f} s" for a, b in bad[:10]) + (" …" if len(bad) > 10 else "")
+        log.warning("[trajectory] %s leaves the workspace of rig %s at %d of %d poses: %s", traj.name,
+                    ctx.cfg.rig.get("name", "?"), int((~feasible).sum()), feasible.size, spans)
+
+    ranges = _per_dof(traj.peak_to_peak())
+    metrics = {
+        "name": traj.name, "kind": params["kind"], "duration_s": float(params["duration_s"]),
+        "rest_s": float(params["rest_s"]), "dt_s": float(params["dt_s"]), "samples": int(traj.t.size),
+        "range": ranges, "max_abs": _per_dof(np.abs(traj.pose).max(0)),
+        "peak_velocity": _per_dof(np.abs(traj.vel).max(0), "_s"),
+        "peak_acceleration": _per_dof(np.abs(traj.acc).max(0), "_s2"),
+        "workspace_feasible_pct": float(100.0 * feasible.mean()),
+        "workspace_checked_poses": int(feasible.size),
+        "workspace_checks_pct": {k: float(100.0 * v.mean()) for k, v in checks.items()},
+        "workspace_infeasible_intervals": len(bad),
+        "workspace_infeasible_intervals_s": [list(span) for span in bad[:MAX_INTERVALS]],
+        **gen.info,
+    }
+    linear = None
+    if gen.components is not None:
+        metrics["components"] = int(gen.components.omega.size)
+        gains = np.array([gen.info["gain"][d] for d in DOFS])
+        linear_pp = traj.peak_to_peak() / gains
+        metrics["linear_range"] = _per_dof(linear_pp)
+        if not np.allclose(gains, 1.0):
+            linear = metrics["linear_range"]
+
+    ctx.figure("fig_4_3", _fig_motion(traj, bad),
+               f"Desired platform motion '{traj.name}' (cf. Fig. 4.3): offsets from the home pose; "
+               f"red spans: poses outside the workspace of rig {ctx.cfg.rig.get('name', '?')}")
+    ctx.figure("envelope", _fig_envelope(traj.name, ranges, linear, _paper_ranges(metrics)),
+               f"Peak-to-peak envelope of '{traj.name}' against the paper's ranges (Table 4.1, or implied by "
+               "Table 4.2 as RMSE / NRMSE for the ship model)")
+    _write_mcap(ctx, traj, rig.home, step)
+    return metrics

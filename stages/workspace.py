@@ -1,0 +1,251 @@
+"""Stage `workspace`: feasible-workspace map of one rig design (seed Ch. 3, Table 3.2, Figs 3.8-3.10)."""
+from __future__ import annotations
+
+import logging
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+from omegaconf import OmegaConf
+
+from pipeline.artifacts import ROOT
+from pipeline.errors import ConfigError
+from pipeline.mcap_log import pose, stamp, vec3
+from pipeline.rig import rig_from_dict
+from pipeline.rig.collision import CollisionScene, Obstacle, frame_members, load_mesh
+from pipeline.rig.geometry import Rig
+from pipeline.rig.trends import TABLE_3_2, VARIANTS, check_trends, variant
+from pipeline.rig.workspace import CaseMap, grid_positions, map_cases
+from pipeline.runner import StageContext, stage
+
+log = logging.getLogger(__name__)
+FIGURES = {1: "3.8", 2: "3.9", 6: "3.10"}   # case -> seed figure it mirrors
+REASONS = ("static", "cable_cable", "cable_platform", "frame", "mesh")
+
+
+def _pct(mask: np.ndarray) -> float:
+    return round(100.0 * float(np.mean(mask)), 3) if mask.size else 0.0
+
+
+def _meshes(cfg: dict[str, Any]) -> list[Obstacle]:
+    out = []
+    for i, spec in enumerate(cfg["meshes"]):
+        path = Path(spec["path"])
+        try:
+            out.append(load_mesh(path if path.is_absolute() else ROOT / path, spec["on_platform"],
+                                 np.asarray(spec["offset_m"], dtype=float), spec["scale"]))
+        except ValueError as exc:
+            raise ConfigError(f"workspace.meshes.{i}.path: {exc}; give a triangle mesh (STL, OBJ, PLY)") from None
+    return out
+
+
+def _case_metrics(m: CaseMap) -> dict[str, Any]:
+    v = m.verdicts
+    contact = v["cable_cable"] | v["cable_platform"] | v["frame"] | v["mesh"]
+    line_feasible = v["static"] & ~v["line_cable_cable"] & ~v["cable_platform"] & ~v["frame"] & ~v["mesh"]
+    return {
+        "rpy_deg": list(m.rpy_deg),
+        "feasible_pct": _pct(v["feasible"]),
+        "static_pct": _pct(v["static"]),
+        "wrench_feasible_pct": _pct(v["wrench"]),
+        "cable_cable_pct": _pct(v["cable_cable"]),
+        "cable_platform_pct": _pct(v["cable_platform"]),
+        "frame_pct": _pct(v["frame"]),
+        "mesh_pct": _pct(v["mesh"]),
+        "feasible_wrench_pct": _pct(v["wrench"] & ~contact),
+        "line_cable_cable_pct": _pct(v["line_cable_cable"]),
+        "feasible_line_pct": _pct(line_feasible),
+        "line_vs_segment": {"line_only": int(np.sum(v["line_cable_cable"] & ~v["cable_cable"])),
+                            "segment_only": int(np.sum(v["cable_cable"] & ~v["line_cable_cable"]))},
+        "fcl": {"poses": m.fcl_poses, **m.fcl},
+    }
+
+
+def _trends(rig: Rig, own: list[float], cfg: dict[str, Any], frame_section: float | None) -> dict[str, Any]:
+    """Map the six +-50 % variants of this rig on the coarse trend grid and check the seed's statements."""
+    step = cfg["trends_grid_step_m"]
+    positions = grid_positions(rig.frame_size, step, cfg["grid"])
+    table: dict[str, list[float]] = {}
+    for name in ["d0", *VARIANTS]:
+        design = rig if name == "d0" else variant(rig, name)
+        maps = map_cases(design, positions, cfg["cases"], frame_section=frame_section, threads=cfg["threads"],
+                         chunk=cfg["chunk"])
+        table[name] = [_pct(m.verdicts["feasible"]) for m in maps]
+    checks = check_trends(table, cfg["cases"])
+    return {"grid_step_m": step, "table": table, "this_design_full_grid": own, "checks": checks,
+            "holds": sum(c["holds"] for c in checks), "total": len(checks),
+            "paper_holds": sum(c.get("paper_holds", False) for c in checks)}
+
+
+@stage("workspace", reads=("rig", "workspace"))
+def run(ctx: StageContext) -> dict[str, Any]:
+    cfg = OmegaConf.to_container(ctx.cfg.workspace, resolve=True)
+    rig_cfg = OmegaConf.to_container(ctx.cfg.rig, resolve=True)
+    rig = rig_from_dict(rig_cfg)
+    step = cfg["grid_step_m"]
+    if step > rig.frame_size:
+        raise ConfigError(f"workspace.grid_step_m: {step} m is larger than the frame (rig.frame.size = "
+                          f"{rig.frame_size} m); use a step of a few cm, e.g. 0.01")
+    frame_section = cfg["frame_member_m"] or None
+    meshes = _meshes(cfg)
+    obstacles = ((frame_members(rig.frame_size, frame_section),) if frame_section else ()) + tuple(meshes)
+    scene = CollisionScene(rig, obstacles) if meshes else None
+    positions = grid_positions(rig.frame_size, step, cfg["grid"])
+    log.info("[workspace] %s: %d positions x %d cases, FCL sample %d per case", rig_cfg["name"], len(positions),
+             len(cfg["cases"]), cfg["fcl_sample"])
+    start = time.perf_counter()
+    maps = map_cases(rig, positions, cfg["cases"], frame_section=frame_section, scene=scene,
+                     fcl_sample=cfg["fcl_sample"], rng=ctx.rng(cfg["seed"]), threads=cfg["threads"],
+                     chunk=cfg["chunk"])
+    seconds = time.perf_counter() - start
+    cases = {str(k): _case_metrics(m) for k, m in enumerate(maps, 1)}
+    metrics: dict[str, Any] = {
+        "design": rig_cfg["name"], "setup": "table_3_1" if _paper_column("d0", cfg["cases"]) else "custom",
+        "grid_step_m": step, "grid": cfg["grid"], "poses": len(positions),
+        "cases": cases, "seconds": round(seconds, 3),
+        "fcl": _fcl_summary(maps),
+        "line_vs_segment": {"line_only": sum(c["line_vs_segment"]["line_only"] for c in cases.values()),
+                            "segment_only": sum(c["line_vs_segment"]["segment_only"] for c in cases.values())},
+    }
+    if cfg["trends_grid_step_m"] > 0:
+        metrics["trends"] = _trends(rig, [c["feasible_pct"] for c in cases.values()], cfg, frame_section)
+    _write_tables(ctx, positions, maps, rig_cfg["name"], cases)
+    _write_mcap(ctx, rig, positions, maps[0], cfg, frame_section, step)
+    _write_figures(ctx, rig, positions, maps, cfg, rig_cfg["name"], cases)
+    return metrics
+
+
+def _fcl_summary(maps: list[CaseMap]) -> dict[str, Any]:
+    checks = sorted({k for m in maps for k in m.fcl})
+    total = sum(m.fcl_poses for m in maps)
+    per = {k: {"agree": sum(m.fcl[k]["agree"] for m in maps), "fast_only": sum(m.fcl[k]["fast_only"] for m in maps),
+               "fcl_only": sum(m.fcl[k]["fcl_only"] for m in maps)} for k in checks}
+    disagree = sum(v["fast_only"] + v["fcl_only"] for v in per.values())
+    return {"sample_per_case": maps[0].fcl_poses if maps else 0, "poses": total, "checks": per,
+            "disagreements": disagree,
+            "agreement_pct": round(100.0 * (1 - disagree / (total * len(checks))), 4) if total and checks else None}
+
+
+def _paper_column(design: str, cases: list[list[float]]) -> list[float] | None:
+    table_3_1 = [[0, 0, 0], [0, 0, 2], [0, 5, 0], [0, 5, 2], [30, 0, 0], [30, 0, 2], [30, 5, 0], [30, 5, 2]]
+    return TABLE_3_2.get(design) if [list(c) for c in cases] == table_3_1 else None
+
+
+def _write_tables(ctx: StageContext, positions: np.ndarray, maps: list[CaseMap], design: str,
+                  cases: dict[str, Any]) -> None:
+    for k, m in enumerate(maps, 1):
+        p = positions[m.verdicts["feasible"]]
+        ctx.table(f"feasible_case{k}", pd.DataFrame({"x": p[:, 0], "y": p[:, 1], "z": p[:, 2]}))
+    paper = _paper_column(design, [c["rpy_deg"] for c in cases.values()])
+    rows = []
+    for k, c in cases.items():
+        row = {"case": int(k), "roll_deg": c["rpy_deg"][0], "pitch_deg": c["rpy_deg"][1], "yaw_deg": c["rpy_deg"][2],
+               "design": design, "feasible_pct": c["feasible_pct"], "static_pct": c["static_pct"],
+               "wrench_feasible_pct": c["wrench_feasible_pct"], "cable_cable_pct": c["cable_cable_pct"],
+               "cable_platform_pct": c["cable_platform_pct"], "feasible_line_pct": c["feasible_line_pct"]}
+        if paper is not None:
+            row["paper_pct"] = paper[int(k) - 1]
+            row["diff_pp"] = round(c["feasible_pct"] - paper[int(k) - 1], 3)
+        rows.append(row)
+    ctx.csv("table_3_2", pd.DataFrame(rows))
+
+
+def _write_mcap(ctx: StageContext, rig: Rig, positions: np.ndarray, case1: CaseMap, cfg: dict[str, Any],
+                frame_section: float | None, step: float) -> None:
+    """SceneUpdate: frame edges, cables and platform at the home pose, feasible points of case 1 as cubes."""
+    I3 = np.eye(3)
+    origin = pose(np.zeros(3), I3)
+    L = rig.frame_size
+    corners = np.array([[sx * L / 2, sy * L / 2, z] for z in (0.0, L) for sx, sy in ((1, 1), (-1, 1), (-1, -1), (1, -1))])
+    edges = [(i, (i + 1) % 4) for i in range(4)] + [(4 + i, 4 + (i + 1) % 4) for i in range(4)] + [(i, i + 4) for i in range(4)]
+    frame_pts = [vec3(*corners[e]) for pair in edges for e in pair]
+    attach = rig.home + rig.attachments
+    cable_pts = [vec3(*q) for k in range(8) for q in (attach[k], rig.pulleys[k])]
+    feasible = positions[case1.verdicts["feasible"]]
+    keep = np.random.default_rng(0).permutation(len(feasible))[:cfg["mcap_points_max"]]
+    cube = {"x": step / 2, "y": step / 2, "z": step / 2}
+    green = {"r": 0.1, "g": 0.7, "b": 0.2, "a": 0.35}
+
+    def entity(name: str, **shapes: Any) -> dict[str, Any]:
+        base = {"timestamp": stamp(0.0), "frame_id": "world", "id": name, "lifetime": {"sec": 0, "nsec": 0},
+                "frame_locked": False, "metadata": [], "arrows": [], "cubes": [], "spheres": [], "cylinders": [],
+                "lines": [], "triangles": [], "texts": [], "models": []}
+        base.update(shapes)
+        return base
+
+    def lines(points: list[dict[str, float]], thickness: float, color: dict[str, float]) -> dict[str, Any]:
+        return {"type": 2, "pose": origin, "thickness": thickness, "scale_invariant": False, "points": points,
+                "color": color, "colors": [], "indices": []}
+
+    entities = [
+        entity("frame", lines=[lines(frame_pts, frame_section or 0.005, {"r": 0.2, "g": 0.8, "b": 0.2, "a": 1.0})]),
+        entity("cables_home", lines=[lines(cable_pts, rig.cable_diameter, {"r": 0.0, "g": 0.0, "b": 0.0, "a": 1.0})]),
+        entity("platform_home", cubes=[{"pose": pose(rig.home, I3), "size": vec3(rig.width, rig.width, rig.height),
+                                        "color": {"r": 0.2, "g": 0.3, "b": 0.9, "a": 0.9}}]),
+        entity("feasible_case1", cubes=[{"pose": pose(q, I3), "size": cube, "color": green} for q in feasible[keep]],
+               metadata=[{"key": "rpy_deg", "value": str(list(case1.rpy_deg))},
+                         {"key": "shown", "value": f"{len(keep)} of {len(feasible)}"}]),
+    ]
+    with ctx.mcap() as mcap:
+        mcap.write("/workspace/scene", "foxglove.SceneUpdate", {"deletions": [], "entities": entities}, 0.0)
+
+
+def _write_figures(ctx: StageContext, rig: Rig, positions: np.ndarray, maps: list[CaseMap], cfg: dict[str, Any],
+                   design: str, cases: dict[str, Any]) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import ListedColormap
+
+    rng = np.random.default_rng(0)
+    step = cfg["grid_step_m"]
+    colours = ListedColormap(["#2ca02c", "#d9d9d9", "#d62728", "#ff7f0e", "#9467bd", "#8c564b"])
+    labels = ["feasible", "no tension solution", "cable-cable", "cable-platform", "frame", "mesh"]
+    for k, number in FIGURES.items():
+        if k > len(maps):
+            continue
+        m = maps[k - 1]
+        v = m.verdicts
+        reason = np.select([v["feasible"], ~v["static"], v["cable_cable"], v["cable_platform"], v["frame"]],
+                           [0, 1, 2, 3, 4], 5)
+        fig = plt.figure(figsize=(13, 4.4))
+        ax = fig.add_subplot(1, 3, 1, projection="3d")
+        pts = positions[v["feasible"]]
+        pts = pts[rng.permutation(len(pts))[:cfg["figure_points_max"]]]
+        ax.scatter(pts[:, 0], pts[:, 1], pts[:, 2], s=1, c=pts[:, 2], cmap="viridis", alpha=0.5)
+        ax.set(xlabel="x (m)", ylabel="y (m)", zlabel="z (m)", title=f"{design.upper()} case {k} {list(m.rpy_deg)}°")
+        for j, (axis, label) in enumerate(((2, "z"), (1, "y")), start=2):
+            values = np.unique(positions[:, axis])
+            level = values[np.argmin(np.abs(values - (rig.home[axis])))]
+            sel = positions[:, axis] == level
+            a, b = [i for i in range(3) if i != axis]
+            xs, ys = np.unique(positions[sel, a]), np.unique(positions[sel, b])
+            img = reason[sel].reshape(len(xs), len(ys)).T
+            sub = fig.add_subplot(1, 3, j)
+            half = step / 2.0
+            sub.imshow(img, origin="lower", cmap=colours, vmin=0, vmax=5, interpolation="nearest",
+                       extent=[xs[0] - half, xs[-1] + half, ys[0] - half, ys[-1] + half])
+            sub.set(xlabel=f"{'xyz'[a]} (m)", ylabel=f"{'xyz'[b]} (m)", title=f"slice {label} = {level:.3f} m")
+        handles = [plt.Rectangle((0, 0), 1, 1, color=colours(i)) for i in range(6)]
+        fig.legend(handles, labels, loc="lower center", ncol=6, fontsize=8)
+        ctx.figure(f"fig_3_{number.split('.')[1]}_case{k}", fig,
+                   f"Feasible workspace of {design.upper()}, case {k} (rpy {list(m.rpy_deg)}°): 3-D view and "
+                   f"slices through the frame centre, coloured by the first failed check (cf. Fig. {number}).")
+    paper = _paper_column(design, [c["rpy_deg"] for c in cases.values()])
+    idx = np.arange(1, len(cases) + 1)
+    fig, ax = plt.subplots(figsize=(8, 4))
+    ours = [c["feasible_pct"] for c in cases.values()]
+    ax.bar(idx - 0.2, ours, 0.4, label=f"this pipeline ({cfg['grid_step_m'] * 100:g} cm grid)")
+    if paper is not None:
+        ax.bar(idx + 0.2, paper, 0.4, label="seed Table 3.2")
+        for i, (o, p) in enumerate(zip(ours, paper), 1):
+            ax.annotate(f"{o - p:+.1f}", (i, max(o, p) + 0.8), ha="center", fontsize=8)
+    ax.plot(idx, [c["static_pct"] for c in cases.values()], "k.--", label="static only (τ ≥ 0)")
+    ax.set(xlabel="case (Table 3.1)", ylabel="feasible workspace volume (%)", xticks=idx,
+           title=f"Table 3.2, design {design.upper()}")
+    ax.legend(fontsize=8)
+    ctx.figure("table_3_2", fig, f"Table 3.2 column of {design.upper()}: feasible workspace volume per rotation "
+                                 "case, this pipeline beside the seed (differences in percentage points).")

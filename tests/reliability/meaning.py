@@ -1,0 +1,291 @@
+"""What each config key means, written down independently of the validators, so the fuzz test can fail.
+
+Every leaf of every group's ``Schema`` (and every option's composed tree) must have a rule here:
+``test_every_key_has_a_declared_meaning`` fails, listing the keys, when a group gains keys nobody has
+described. Rules are short strings:
+
+    num | int | str | bool | pair | listN | any    the kind (pair = list2: a list of two numbers)
+    ?kind                                  null is allowed as well
+    >x  >=x  <x  <=x  !=x                  bounds (on each item, for a pair)
+    nonempty, choice=a|b                   strings
+    ordered, int                           pair: low <= high; integer items
+
+Relations between keys are ``Cross`` (checkable here: the keys, the key the error may name, the test) or
+``Coupled`` (physics we do not re-derive here: any of ``named`` may be reported when one of ``keys`` is
+invalid). ``WHEN`` limits rules to the options that use them (e.g. ``trajectory.ship.*`` when kind = ship).
+Sources: the group's schema module and option files, cited per group.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any, Callable
+
+from pipeline.control.base import KINDS as CONTROLLER_KINDS
+from pipeline.control.qp import PLUGINS
+
+DOFS = ("surge", "sway", "heave", "roll", "pitch", "yaw")
+
+
+@dataclass(frozen=True)
+class Rule:
+    kind: str  # num | int | str | bool | list (of ``length`` numbers) | any
+    length: int = 0
+    optional: bool = False
+    bounds: tuple[tuple[str, float], ...] = ()
+    choices: tuple[str, ...] = ()
+    nonempty: bool = False
+    ordered: bool = False
+    int_items: bool = False
+
+
+def rule(text: str) -> Rule:
+    head, *tokens = text.split()
+    optional = head.startswith("?")
+    kind = head.lstrip("?")
+    bounds, choices, nonempty, ordered, int_items = [], (), False, False, False
+    for tok in tokens:
+        if tok == "nonempty":
+            nonempty = True
+        elif tok == "ordered":
+            ordered = True
+        elif tok == "int":
+            int_items = True
+        elif tok.startswith("choice="):
+            choices = tuple(tok.removeprefix("choice=").split("|"))
+        else:
+            op = next(o for o in (">=", "<=", "!=", ">", "<") if tok.startswith(o))
+            bounds.append((op, float(tok[len(op):])))
+    length = 2 if kind == "pair" else int(kind[4:]) if kind.startswith("list") else 0
+    kind = "list" if length else kind
+    assert kind in ("num", "int", "str", "bool", "list", "any"), text
+    return Rule(kind, length, optional, tuple(bounds), choices, nonempty, ordered, int_items)
+
+
+_OPS: dict[str, Callable[[float, float], bool]] = {
+    ">": lambda v, x: v > x, ">=": lambda v, x: v >= x, "<": lambda v, x: v < x, "<=": lambda v, x: v <= x,
+    "!=": lambda v, x: v != x}
+
+
+def _number(v: Any, integer: bool = False) -> bool:
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        return False
+    return isinstance(v, int) if integer else math.isfinite(v)
+
+
+def satisfied(r: Rule, v: Any) -> bool:
+    """Whether value ``v`` means something under rule ``r``."""
+    if r.kind == "any":
+        return True
+    if v is None:
+        return r.optional
+    if r.kind == "bool":
+        return isinstance(v, bool)
+    if r.kind == "str":
+        return isinstance(v, str) and (not r.nonempty or v != "") and (not r.choices or v in r.choices)
+    if r.kind == "list":
+        if not (isinstance(v, list) and len(v) == r.length and all(_number(x, r.int_items) for x in v)):
+            return False
+        return all(_OPS[op](x, b) for x in v for op, b in r.bounds) and (not r.ordered or v[0] <= v[1])
+    if not _number(v, r.kind == "int"):
+        return False
+    return all(_OPS[op](v, b) for op, b in r.bounds)
+
+
+@dataclass(frozen=True)
+class Cross:
+    """A relation between keys of one group; ``holds(g)`` on the group's plain dict."""
+
+    keys: tuple[str, ...]
+    holds: Callable[[dict[str, Any]], bool]
+
+
+@dataclass(frozen=True)
+class Coupled:
+    """A relation checked by physics we do not re-derive: when one of ``keys`` is changed, any of ``named`` may
+    be the key reported, and we only draw values that break a key's own rule."""
+
+    keys: tuple[str, ...]
+    named: tuple[str, ...]
+
+
+@dataclass
+class Meaning:
+    rules: dict[str, str]
+    cross: list[Cross] = field(default_factory=list)
+    coupled: list[Coupled] = field(default_factory=list)
+    when: list[tuple[str, Callable[[dict[str, Any]], bool]]] = field(default_factory=list)
+    delegated: dict[str, str] = field(default_factory=dict)
+    """prefix -> group whose rules apply below it (e.g. camera.ship is a trajectory preset)."""
+
+
+def get(g: dict[str, Any], dotted: str) -> Any:
+    node: Any = g
+    for part in dotted.split("."):
+        node = node[part]
+    return node
+
+
+# --- rig: pipeline/schemas/rig.py, conf/rig/d0.yaml (sizes in m, mass in kg, tensions in N) ---------------
+MIN_CLEARANCE = 0.1  # the platform's diagonal must leave 10 % of the frame edge free (rig schema docstring)
+RIG = Meaning(
+    rules={"name": "str nonempty", "frame": "any", "frame.size": "num >0", "platform": "any",
+           "platform.width": "num >0", "platform.height": "num >0", "platform.attach_offset": "num >=0",
+           "platform.mass": "num >0", "cable": "any", "cable.diameter": "num >0",
+           "cable.youngs_modulus_pa": "num >0", "tension": "any", "tension.min": "num >=0",
+           "tension.max": "num >0"},
+    cross=[
+        Cross(("tension.min", "tension.max"), lambda g: g["tension"]["min"] < g["tension"]["max"]),
+        Cross(("platform.width", "frame.size"), lambda g: g["platform"]["width"] < g["frame"]["size"]),
+        Cross(("platform.height", "frame.size"), lambda g: g["platform"]["height"] < g["frame"]["size"]),
+        Cross(("platform.width", "platform.height", "frame.size"),
+              lambda g: math.hypot(math.sqrt(2) * g["platform"]["width"], g["platform"]["height"])
+              <= (1 - MIN_CLEARANCE) * g["frame"]["size"]),
+        Cross(("platform.attach_offset", "platform.width"),
+              lambda g: g["platform"]["attach_offset"] <= g["platform"]["width"] / 2),
+        Cross(("cable.diameter", "platform.width"), lambda g: g["cable"]["diameter"] < g["platform"]["width"]),
+    ])
+
+# --- calibration: pipeline/schemas/calibration.py, conf/calibration/default.yaml ---------------------------
+CALIBRATION = Meaning(rules={"data": "str nonempty", "outlier_z": "num >0", "gravity": "num >0"})
+
+# --- report: pipeline/schemas/report.py, conf/report/default.yaml ----------------------------------------
+REPORT = Meaning(rules={"dir": "str nonempty", "embed_figures": "bool", "metrics_max_rows": "int >=1"})
+
+# --- landing: pipeline/schemas/landing.py (mass 0 = no landing) --------------------------------------------
+LANDING = Meaning(rules={"name": "str", "mass_kg": "num >=0", "time_s": "num >=0", "announced": "bool"})
+
+# --- controller: pipeline/schemas/controller.py, conf/controller/*.yaml ------------------------------------
+CONTROLLER = Meaning(
+    rules={"name": "str", "kind": f"str choice={'|'.join(CONTROLLER_KINDS)}", "rate_hz": "num >0",
+           "plant_dt_s": "num >0", "solver": f"str choice={'|'.join(PLUGINS)}", "penalty": "num >0",
+           "decay_rate": "num >0", "q_pos": "num >0", "q_vel": "num >0", "r_input": "num >0", "epsilon": "num >0",
+           "margin_weight": "num >=0", "disturbance_observer": "bool", "observer_bandwidth_rad_s": "num >0",
+           "kp": "num >0", "kd": "num >0"},
+    cross=[Cross(("rate_hz", "plant_dt_s"),  # the controller period is a whole number (>= 1) of plant steps
+                 lambda g: (r := 1 / (g["rate_hz"] * g["plant_dt_s"])) >= 0.5 and round(r) >= 1
+                 and abs(r - round(r)) < 1e-9)])
+
+# --- trajectory: pipeline/schemas/trajectory.py, pipeline/motion/params.py docstring, conf/trajectory/*.yaml --
+_TRAJECTORY_RULES = {
+    "name": "str", "kind": "str choice=periodic|ship", "seed": "int >=0", "duration_s": "num >0",
+    "rest_s": "num >=0", "dt_s": "num >0", "ramp_s": "num >=0", "periodic": "any", "ship": "any",
+    **{f"periodic.{d}": "any" for d in DOFS},
+    **{f"periodic.{d}.range_{'m' if d in DOFS[:3] else 'deg'}": "pair ordered" for d in DOFS},
+    **{f"periodic.{d}.period_s": "num >0" for d in DOFS},
+    **{f"periodic.{d}.phase_deg": "num" for d in DOFS},
+    "ship.vessel": "any", "ship.vessel.length_m": "num >0", "ship.vessel.beam_m": "num >0",
+    "ship.vessel.draft_m": "num >0", "ship.vessel.speed_mps": "num >=0",
+    "ship.sea": "any", "ship.sea.spectrum": "str choice=bretschneider|jonswap", "ship.sea.hs_m": "num >0",
+    "ship.sea.modal_period_s": "num >0", "ship.sea.gamma": "num >=1", "ship.sea.heading_deg": "num >=0 <360",
+    "ship.sea.spreading_s": "?num >0", "ship.rao": "any",
+    **{f"ship.rao.{d}": "any" for d in DOFS},
+    **{f"ship.rao.{d}.natural_period_s": "?num >0" for d in DOFS},
+    **{f"ship.rao.{d}.damping": "num >0" for d in DOFS},
+    "ship.components": "int >=1", "ship.jitter": "bool", "ship.translation_scale": "num >0",
+    "ship.rotation_scale": "num >0", "ship.target_range": "any",
+    **{f"ship.target_range.{k}": "num >0"
+       for k in ("surge_m", "sway_m", "heave_m", "roll_deg", "pitch_deg", "yaw_deg")},
+}
+TRAJECTORY = Meaning(
+    rules=_TRAJECTORY_RULES,
+    cross=[Cross(("ramp_s", "duration_s"), lambda g: 2 * g["ramp_s"] <= g["duration_s"]),  # fade in + out fit
+           Cross(("dt_s", "duration_s"), lambda g: g["dt_s"] <= g["duration_s"])],
+    when=[("periodic.", lambda g: g["kind"] == "periodic"), ("ship.", lambda g: g["kind"] == "ship"),
+          ("ship.target_range.", lambda g: g["ship"]["target_range"] is not None)])
+
+# --- camera: pipeline/schemas/camera.py, conf/camera/pi_v2.yaml (grey levels in DN, 0..255) -----------------
+RING_SPACING = math.sin(math.pi / 8)  # chord between neighbouring ring markers per unit circle diameter
+CAMERA = Meaning(
+    rules={
+        "name": "str", "altitude_m": "num >0", "circle_diameter_m": "num >0", "marker_diameter_m": "num >0",
+        "bow_scale": "num >1.2", "hover_offset_m": "num >=0", "noise_std": "num >=0",
+        "resolution": "pair int >0", "focal_angles_deg": "pair >0 <180",
+        "look": "any", "look.background": "num >=0 <=255", "look.foreground": "num >=0 <=255",
+        "look.blur_sigma_px": "num >=0", "look.exposure": "num >0",
+        "detector": "str choice=contours|blob", "downscale": "int >=1", "refine_centroids": "bool",
+        "small_tilt_deg": "num >0", "fallback": "str choice=sqpnp|ippe", "seed": "int >=0",
+        "case1": "any", "case1.frames": "int >=1", "case1.roll_deg": "pair", "case1.pitch_deg": "pair",
+        "case1.yaw_deg": "pair", "case2": "any", "case2.frame_rate_hz": "num >0", "case2.max_frames": "int >=0",
+        "offset": "any", "offset.frames": "int >=1", "offset.seed": "int >=0",
+        "hardware": "any", "hardware.altitude_m": "num >0", "hardware.circle_diameter_m": "num >0",
+        "hardware.marker_diameter_m": "num >0", "hardware.roll_deg": "num", "hardware.pitch_deg": "num",
+        "hardware.yaw_deg": "num", "hardware.frames": "int >=1", "hardware.frame_rate_hz": "num >0",
+        "hardware.noise_std": "num >=0", "hardware.blur_sigma_px": "num >=0", "hardware.exposure": "num >0",
+        "hardware.seed": "int >=0", "landing": "any", "landing.threshold_deg": "num >0",
+        "landing.min_duration_s": "num >=0", "output": "any", "output.mcap_frames": "int >=0",
+        "output.mcap_scale": "num >=0.01 <=1", "output.jpeg_quality": "int >=0 <=100",  # OpenCV JPEG quality
+        "ship": "any",
+    },
+    cross=[
+        Cross(("look.foreground", "look.background"),
+              lambda g: g["look"]["foreground"] > g["look"]["background"] + 20),
+        Cross(("marker_diameter_m", "bow_scale", "circle_diameter_m"),
+              lambda g: g["marker_diameter_m"] * g["bow_scale"] < g["circle_diameter_m"] * RING_SPACING),
+        Cross(("hardware.marker_diameter_m", "bow_scale", "hardware.circle_diameter_m"),
+              lambda g: g["hardware"]["marker_diameter_m"] * g["bow_scale"]
+              < g["hardware"]["circle_diameter_m"] * RING_SPACING),
+    ],
+    delegated={"ship": "trajectory"})
+
+# --- s4: pipeline/schemas/s4.py, conf/s4/model_s4.yaml (Table 6.2, 6.4) -----------------------------------
+_S4_LENGTHS = ("drive_wheel_radius_m", "control_wheel_radius_m", "arm_length_m", "body_length_m",
+               "sea_offset_x_m", "sea_offset_z_m", "d1_m", "d2_m", "d3_m", "d4_m")
+S4 = Meaning(
+    rules={
+        "mass": "num >0", "paper_mass": "num >0", "gravity": "num >0", "geometry": "any",
+        **{f"geometry.{k}": "num >0" for k in _S4_LENGTHS},
+        "geometry.arm_angle_deg": "?num >=-89 <=89", "geometry.control_wheel_angle_deg": "num >0 <=90",
+        "pipe": "any", "pipe.diameter_m": "num >0", "pipe.contact_tolerance_m": "num >=0",
+        "sweep": "any", "sweep.theta_max_deg": "num >0 <=90", "sweep.phi_max_deg": "num >0 <=180",
+        "sweep.step_deg": "num >0", "sweep.mcap_step_deg": "num >0",
+        "spring": "any", **{f"spring.{k}": "num >0" for k in ("youngs_modulus_pa", "wire_diameter_m",
+                                                             "mean_diameter_m", "coils", "leg_length_m",
+                                                             "paper_rate_Nm_per_rad")},
+        "sea": "any", "sea.rate": "str choice=paper|formula", "sea.stall_torque_Nm": "num >0",
+        "sea.deflection_max_deg": "num >0 <=180", "sea.fit_range_deg": "num >0",
+        **{f"sea.{r}": "any" for r in ("type_a", "type_b")},
+        **{f"sea.{r}.arm_length_m": "num >0" for r in ("type_a", "type_b")},
+        **{f"sea.{r}.initial_arm_angle_deg": "num >=-89 <=89" for r in ("type_a", "type_b")},
+        **{f"sea.{r}.paper_rmse_Nm": "num >=0" for r in ("type_a", "type_b")},
+        "sea.force_sensor": "any", "sea.force_sensor.a": "num !=0", "sea.force_sensor.b": "num",
+        "sea.force_sensor.rmse_kg": "num >0",
+        "motors": "any", **{f"motors.{k}": "num >0" for k in ("drive_rated_mNm", "control_rated_mNm",
+                                                             "servo_max_mNm", "spring_max_mNm")},
+        "distribution": "any", **{f"distribution.{k}": "num >=0" for k in ("arm_frac", "drive_frac", "control_frac")},
+        "distribution.body_width_m": "num >0", "distribution.body_height_m": "num >0",
+    },
+    cross=[
+        Cross(("sea.fit_range_deg", "sea.deflection_max_deg"),
+              lambda g: g["sea"]["fit_range_deg"] <= g["sea"]["deflection_max_deg"]),
+        Cross(("distribution.arm_frac", "distribution.drive_frac", "distribution.control_frac"),  # body mass left
+              lambda g: 2 * sum(g["distribution"][k] for k in ("arm_frac", "drive_frac", "control_frac")) < 1),
+    ],
+    coupled=[Coupled(tuple(f"geometry.{k}" for k in (*_S4_LENGTHS, "arm_angle_deg", "control_wheel_angle_deg"))
+                     + ("pipe.diameter_m", "pipe.contact_tolerance_m", "mass", "gravity"),
+                     ("pipe.diameter_m", "geometry.arm_length_m", "geometry.arm_angle_deg"))])
+
+MEANINGS: dict[str, Meaning] = {"calibration": CALIBRATION, "camera": CAMERA, "controller": CONTROLLER,
+                                "landing": LANDING, "report": REPORT, "rig": RIG, "s4": S4,
+                                "trajectory": TRAJECTORY}
+
+# --- top-level keys: pipeline/config.py --------------------------------------------------------------------
+TOP_LEVEL_INVALID = [
+    ("seed=1.5", "seed"), ("seed=abc", "seed"), ("seed=true", "seed"), ("seed=null", "seed"), ("seed=???", "seed"),
+    ("stages=calibration", "stages"), ("stages=[1,2]", "stages"), ("stages=null", "stages"),
+    ("rerun=5", "rerun"), ("rerun=[1]", "rerun"),
+    ("cache.dir=''", "cache.dir"), ("cache.dir=null", "cache.dir"), ("cache.dir=[1]", "cache.dir"),
+]
+
+# --- known gaps: cases the meaning rejects but the validator accepts or turns into a traceback ---------------
+# (key, override value, option choices, reason). test_known_gap marks each xfail(strict=True) for its owner.
+KNOWN_GAPS = [
+    ("camera.output.jpeg_quality", "500", {}, "camera validator does not check jpeg_quality (OpenCV: 0..100)"),
+    ("camera.output.jpeg_quality", "-1", {}, "camera validator does not check jpeg_quality (OpenCV: 0..100)"),
+    ("camera.ship", "5", {}, "camera validator raises TypeError ('in' on an int) instead of a ConfigError"),
+    ("camera.ship.ship.sea.hs_m", "-1.0", {},
+     "camera.ship (a trajectory preset) is only checked when the camera stage runs, not before any stage"),
+    ("camera.ship.duration_s", "0", {},
+     "camera.ship (a trajectory preset) is only checked when the camera stage runs, not before any stage"),
+]
+GAP_KEYS = {k for k, *_ in KNOWN_GAPS if k != "camera.ship"}

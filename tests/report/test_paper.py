@@ -1,0 +1,86 @@
+"""Paper rows joined with metrics: match conditions, statuses, target rules, malformed files."""
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from pipeline.errors import DataError
+from pipeline.report.paper import PaperRow, applies, compare, comparisons, load_paper, parse_target
+from tests.report.fakes import paper_csv
+
+
+def row(paper=10.0, tolerance=None, note="", metric="x", match=None):
+    return PaperRow("item", "Table 1", paper, "m", metric, tolerance, note, match or {})
+
+
+def test_statuses():
+    m = {"x": 10.4, "s": "text"}
+    assert compare(row(tolerance=0.5), m).status == "matches"
+    c = compare(row(tolerance=0.1, note="documented reason"), m)
+    assert (c.status, c.detail) == ("differs", "documented reason")
+    assert c.difference == pytest.approx(0.4)
+    assert compare(row(note="no tolerance: a different tare"), m).status == "differs"
+    assert compare(row(metric="missing"), m).status == "not computed"
+    assert compare(row(metric="s"), m).status == "not computed"
+    assert compare(row(note="target: ours <= 1.1*paper"), m).status == "beats target"
+    assert compare(row(note="must beat it; target: < paper"), m).status == "misses target"
+    assert compare(row(note="target: >= 10"), m).status == "beats target"
+
+
+def test_target_rule_grammar():
+    t = parse_target("target: ours ≤ 0.65 × paper")
+    assert (t.op, t.k, t.of_paper, t.threshold(2.0)) == ("≤", 0.65, True, 1.3)
+    assert parse_target("Target: > 3").threshold(100) == 3
+    assert parse_target("target: <= paper").text() == "ours <= paper"
+    assert parse_target("no rule here") is None
+    assert parse_target("target: <= faster") is None
+
+
+@given(ours=st.floats(-1e6, 1e6), paper=st.floats(-1e6, 1e6), tol=st.floats(0, 1e3))
+def test_matches_iff_within_tolerance(ours, paper, tol):
+    c = compare(row(paper=paper, tolerance=tol), {"x": ours})
+    assert (c.status == "matches") == (abs(ours - paper) <= tol)
+    assert c.status in ("matches", "differs")
+
+
+def test_match_column_selects_rows():
+    m = {"design": "d0", "n": 2}
+    assert applies(row(match={"design": "D0"}), m)
+    assert not applies(row(match={"design": "h1"}), m)
+    assert applies(row(match={"n": "2.0"}), m)
+    assert not applies(row(match={"absent": "1"}), m)
+    comps, skipped = comparisons([row(match={"design": "d0"}), row(match={"design": "h1"}), row()],
+                                 {"design": "d0", "x": 1.0})
+    assert len(comps) == 2 and skipped == 1
+
+
+def test_load_paper(tmp_path):
+    path = paper_csv(tmp_path, "s", ['"a, b",Table 3.2,50.7,%,cases.1.feasible_pct,3,,design=d0;case=1',
+                                     "b,eq. (6.2),1.2005,N·m/rad,k,,target: <= paper,"])
+    rows = load_paper(path)
+    assert rows[0].item == "a, b" and rows[0].match == {"design": "d0", "case": "1"} and rows[0].tolerance == 3
+    assert rows[1].tolerance is None and rows[1].match == {}
+
+
+def test_load_paper_without_match_column(tmp_path):
+    path = tmp_path / "s.csv"
+    path.write_text("item,source,paper,unit,metric,tolerance,note\nx,T,1,m,a,,\n")
+    assert load_paper(path)[0].match == {}
+
+
+@pytest.mark.parametrize("line, message", [
+    ("x,T,abc,m,a,1,", r"line 2, column paper: not a number: 'abc'"),
+    ("x,T,1,m,,1,", r"line 2, column metric: empty"),
+    ("x,T,1,m,a,-1,", r"line 2, column tolerance: must be >= 0"),
+    ("x,T,1,m,a,1,,design", r"line 2, column match: expected key=value"),
+])
+def test_malformed_rows_name_file_and_line(tmp_path, line, message):
+    path = paper_csv(tmp_path, "s", [line])
+    with pytest.raises(DataError, match=rf"^{tmp_path}/s.csv: {message}"):
+        load_paper(path)
+
+
+def test_missing_columns(tmp_path):
+    path = tmp_path / "s.csv"
+    path.write_text("item,paper\nx,1\n")
+    with pytest.raises(DataError, match="missing column"):
+        load_paper(path)

@@ -1,0 +1,82 @@
+"""The analytic interference checks agree with the python-fcl reference model on every sampled pose."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import trimesh
+
+from pipeline.rig import make_rig, rotation_rpy
+from pipeline.rig.collision import CollisionScene, frame_members, load_mesh
+from pipeline.rig.interference import frame_contact
+from pipeline.rig.workspace import check_poses, fcl_reference
+from pipeline.schemas.workspace import TABLE_3_1
+
+D0 = make_rig(0.45, 0.10, 0.025, 0.025, 0.858, 0.001, 2.0, 30.0)
+W1 = make_rig(0.45, 0.05, 0.025, 0.025, 0.858, 0.001, 2.0, 30.0)
+C1 = make_rig(0.45, 0.10, 0.025, 0.0125, 0.858, 0.001, 2.0, 30.0)
+SECTION = 0.02
+
+
+def _positions(n: int, seed: int, margin: float = 0.0) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    half = D0.frame_size / 2 + margin
+    return np.column_stack([rng.uniform(-half, half, (n, 2)), rng.uniform(-margin, D0.frame_size + margin, n)])
+
+
+def _agree(rig, p: np.ndarray, R: np.ndarray) -> dict[str, np.ndarray]:
+    fast = check_poses(rig, p, R)
+    fast["frame"] = frame_contact(rig, SECTION, p, np.ascontiguousarray(np.broadcast_to(R, (len(p), 3, 3))))
+    ref = fcl_reference(rig, p, R, SECTION)
+    for key in ("cable_cable", "cable_platform", "frame"):
+        bad = np.nonzero(fast[key] != ref[key])[0]
+        assert bad.size == 0, f"{key}: fast path and FCL differ at poses {bad[:10]} of {len(p)}"
+    return fast
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("case", range(8))
+def test_fast_path_agrees_with_fcl_10000_poses_per_case(case: int) -> None:
+    p = _positions(10_000, seed=100 + case)
+    R = rotation_rpy(np.deg2rad(TABLE_3_1[case]))[0]
+    fast = _agree(D0, p, R)
+    assert fast["cable_cable"].sum() > 100 and fast["cable_platform"].sum() > 100   # both verdicts exercised
+
+
+@pytest.mark.parametrize("rig", [W1, C1], ids=["w1", "c1"])
+def test_fast_path_agrees_with_fcl_random_rotations(rig) -> None:
+    rng = np.random.default_rng(7)
+    p = _positions(1500, seed=8)
+    R = rotation_rpy(np.deg2rad(rng.uniform(-40, 40, (1500, 3))))
+    _agree(rig, p, R)
+
+
+def test_frame_check_agrees_with_fcl_near_and_outside_the_frame() -> None:
+    rng = np.random.default_rng(9)
+    p = _positions(1500, seed=10, margin=0.06)
+    R = rotation_rpy(np.deg2rad(rng.uniform(-40, 40, (1500, 3))))
+    hit = frame_contact(D0, SECTION, p, R)
+    ref = CollisionScene(D0, (frame_members(D0.frame_size, SECTION),)).check(p, R, ("obstacle",))["obstacle"]
+    assert 0.05 < hit.mean() < 0.95
+    assert np.array_equal(hit, ref)
+
+
+def test_payload_mesh_blocks_poses_where_fcl_says(tmp_path) -> None:
+    path = tmp_path / "drone.stl"
+    trimesh.creation.box(extents=[0.30, 0.30, 0.04]).export(path)      # wider than the platform
+    payload = load_mesh(path, on_platform=True, offset=np.array([0.0, 0.0, 0.0125 + 0.02]))
+    scene = CollisionScene(D0, (payload,))
+    p = _positions(400, seed=11)
+    R = np.eye(3)
+    out = check_poses(D0, p, R, scene=scene)
+    ref = scene.check(p, np.broadcast_to(R, (400, 3, 3)), ("obstacle",))["obstacle"]
+    otherwise = out["static"] & ~out["cable_cable"] & ~out["cable_platform"]
+    assert out["mesh"].sum() > 0
+    assert np.array_equal(out["mesh"], otherwise & ref)
+    assert not np.any(out["feasible"] & ref)
+
+
+def test_load_mesh_rejects_a_non_mesh(tmp_path) -> None:
+    text = tmp_path / "notes.stl"
+    text.write_text("this is not a mesh\n")
+    with pytest.raises(ValueError, match="notes.stl"):
+        load_mesh(text, on_platform=True)

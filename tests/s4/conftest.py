@@ -1,0 +1,34 @@
+"""Shared S4 fixtures: the shipped config (conf/s4/model_s4.yaml over the schema) and its parameters."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from omegaconf import OmegaConf
+
+from pipeline.s4.geometry import params_from_dict
+from pipeline.schemas import s4 as schema
+
+CONF = Path(__file__).resolve().parents[2] / "conf" / "s4" / "model_s4.yaml"
+
+
+def shipped_cfg():
+    """The s4 group as Hydra composes it: schema defaults, then the YAML (without its defaults list)."""
+    raw = OmegaConf.load(CONF)
+    raw.pop("defaults")
+    return OmegaConf.merge(OmegaConf.structured(schema.Schema), raw)
+
+
+@pytest.fixture
+def cfg():
+    return shipped_cfg()
+
+
+@pytest.fixture
+def s4_dict():
+    return OmegaConf.to_container(shipped_cfg(), resolve=True)
+
+
+@pytest.fixture(scope="session")
+def params():
+    return params_from_dict(OmegaConf.to_container(shipped_cfg(), resolve=True))

@@ -1,0 +1,80 @@
+"""The s4 stage through the real CLI: metrics, artifacts, MCAP frames, and one-line config errors."""
+import csv
+import json
+from pathlib import Path
+
+import pytest
+
+from tests.helpers import metrics, read_mcap, run_pipeline
+
+ROOT = Path(__file__).resolve().parents[2]
+SMALL = ("stages=[s4]", "s4.sweep.step_deg=5", "s4.sweep.mcap_step_deg=30")
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    base = tmp_path_factory.mktemp("s4")
+    run_pipeline(*SMALL, cache_dir=base / "cache", run_dir=base / "run", check=True)
+    return base / "run" / "s4"
+
+
+def test_metrics(run):
+    m = metrics(run.parent, "s4")
+    assert m["mass_kg"] == 0.95
+    assert m["tau_drive_max_mNm"] == pytest.approx(232.99, abs=0.01)
+    assert m["tau_control_max_mNm"] == pytest.approx(157.53, abs=0.01)
+    assert m["tau_sea_max_mNm"] == pytest.approx(478.67, abs=0.01)
+    assert m["paper_mass_check"]["tau_drive_max_mNm"] == pytest.approx(220.73, abs=0.01)
+    assert m["paper_mass_check"]["tau_control_max_mNm"] == pytest.approx(149.24, abs=0.01)
+    assert m["spring_rate_Nm_per_rad"] == pytest.approx(1.164, abs=1e-3)
+    assert m["pinocchio_max_rel_diff"] < 0.005
+    assert [c["ok"] for c in m["motors"]] == [True] * len(m["motors"])
+    assert {"name", "required_mNm", "rated_mNm", "margin", "ok"} <= set(m["motors"][0])
+    assert m["motors"][0]["margin"] == pytest.approx(980.67 / 232.99, rel=1e-4)
+    assert m["sea"]["force_sensor"]["raw_data_in_seed"] is False
+
+
+def test_artifacts(run):
+    for name in ("pitch.csv", "roll.csv", "sea.csv", "spring_readings.csv", "motors.csv", "fig_6_13.png",
+                 "fig_6_9.png", "fig_s4_pinocchio.png", "s4.mcap"):
+        assert (run / name).exists(), name
+    with (run / "pitch.csv").open() as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == 19 and float(rows[-1]["theta_deg"]) == 90.0
+
+
+def test_mcap_frames(run):
+    msgs = read_mcap(run / "s4.mcap")
+    tf = [m for topic, schema, m in msgs if schema == "foxglove.FrameTransforms"]
+    assert len(tf) == 4 + 7                         # θ 0..90 and φ 0..180 every 30°
+    children = {t["child_frame_id"] for t in tf[0]["transforms"]}
+    assert {"pipe", "half_1", "sea_1", "drive_contact_2", "control_contact_1"} <= children
+    assert any(schema == "foxglove.SceneUpdate" for _, schema, _ in msgs)
+
+
+def test_paper_csv_metrics_exist(run):
+    m = json.loads((run / "metrics.json").read_text())
+    with (ROOT / "data" / "paper" / "s4.csv").open() as f:
+        for row in csv.DictReader(f):
+            node = m
+            for part in row["metric"].split("."):
+                node = node[int(part)] if isinstance(node, list) else node[part]
+            assert isinstance(node, (int, float)), row["item"]
+
+
+def one_error_line(proc):
+    assert proc.returncode != 0
+    lines = [line for line in proc.stderr.splitlines() if line.strip()]
+    assert len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr
+    return lines[0]
+
+
+@pytest.mark.parametrize("override, expected", [
+    ("s4.mass=0", "s4.mass: must be > 0"),
+    ("s4.geometry.arm_length_m=-0.1", "s4.geometry.arm_length_m: must be > 0"),
+    ("s4.sweep.theta_max_deg=120", "s4.sweep.theta_max_deg: must be in"),
+    ("s4.pipe.diameter_m=0.3", "s4.pipe.diameter_m: the arm reaches walls"),
+])
+def test_bad_input_is_one_line(tmp_path, override, expected):
+    proc = run_pipeline("stages=[s4]", override, cache_dir=tmp_path / "cache")
+    assert expected in one_error_line(proc)
