@@ -60,8 +60,10 @@ def user_error(exc: BaseException) -> str | None:
         text = str(exc)
     elif isinstance(exc, (HydraException, OmegaConfBaseException)):  # before OSError: MissingConfigException is one
         text = one_line(exc)
-    elif isinstance(exc, OSError):
-        text = f"{exc.filename or 'output'}: cannot write ({exc.strerror or exc}); check free space and permissions"
+    elif isinstance(exc, OSError) or isinstance(exc.__cause__, OSError) and "configure handler" in str(exc):
+        # (logging.config's "Unable to configure handler 'file'": Hydra could not open the run log)
+        err = exc if isinstance(exc, OSError) else exc.__cause__
+        text = f"{err.filename or 'output'}: cannot write ({err.strerror or err}); check free space and permissions"
     elif isinstance(exc, AssertionError) and (override := _failed_override(exc)) is not None:
         text = (f"{override.key_or_group}: cannot be set, a node above it is null; set that whole node instead "
                 f"(override {override.input_line!r})")
@@ -103,6 +105,7 @@ def _failed_override(exc: BaseException) -> Override | None:
 
 def main() -> None:
     os.environ["HYDRA_FULL_ERROR"] = "1"  # let errors reach us, so each is reported as one line
+    logging.captureWarnings(True)  # numpy's RuntimeWarnings go to the run log, not to stderr beside the error
     config.register()
     try:
         app()

@@ -176,8 +176,10 @@ class _FiniteLog(McapLog):
 
     def write(self, topic: str, schema_name: str, message: dict[str, Any], t_s: float) -> None:
         try:
+            if not math.isfinite(t_s):
+                raise ValueError("log time")
             super().write(topic, schema_name, message, t_s)
-        except ValueError:
+        except ValueError:  # json.dumps(allow_nan=False) found NaN/inf: say where (only then walk the message)
             where, value = nonfinite(message) or ("log time", t_s)
             raise StageError(f"{self.path.name}: {topic} at t = {t_s} s: {where} is {value}; NaN/inf cannot be "
                              "logged — the state is no longer finite") from None

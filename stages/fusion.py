@@ -12,7 +12,7 @@ from __future__ import annotations
 import logging
 import math
 from dataclasses import fields, replace
-from typing import Any
+from typing import Any, Callable
 
 import matplotlib
 
@@ -34,7 +34,7 @@ from pipeline.rig.kinematics import cable_lengths, rotation_rpy
 from pipeline.runner import StageContext, stage
 from pipeline.sensing import evaluate as ev
 from pipeline.sensing.cable import stiffness
-from pipeline.sensing.desired import TwinFeedback, model_profile
+from pipeline.sensing.desired import DesiredTensions, TwinFeedback, model_profile
 from pipeline.sensing.loadcell_model import LoadCellArray, noise_grams
 from pipeline.sensing.motor import RPM, GearMotor
 from pipeline.sensing.twin import (CableModel, Dropouts, FusionTuning, PidTuning, TwinDynamics, TwinParams,
@@ -93,6 +93,24 @@ def _twin_params(scfg: dict[str, Any], rig_cfg: dict[str, Any]) -> TwinParams:
         latency_s=lc["latency_s"], fk_hz=fu["fk_hz"], lowpass_hz=lc["lowpass_hz"],
         homing_error_m=c["homing_error_m"], stiffness_error=c["stiffness_error"], feedback=scfg["feedback"],
         feedforward=scfg["feedforward"], dropouts=Dropouts(**d))
+
+
+def _desired_source(source: str, ccfg: dict[str, Any], rig: Rig, model: PlatformModel, t: np.ndarray,
+                    ref: np.ndarray) -> Callable[[float], DesiredTensions]:
+    """update_hz -> desired-tension source: the model run's profile (the same at every rate) or the CLF-QP
+    stepped on the twin at that rate (sensing/desired.py)."""
+    if source == "model":
+        profile, _ = model_profile(Plant(model, float(ccfg["plant_dt_s"])),
+                                   make_controller(_controller_params(ccfg), rig, model), t, ref)
+        if profile.failures:
+            log.warning("[fusion] the model run had %d QP failures (tensions held)", profile.failures)
+        return lambda update_hz: profile
+
+    def feedback(update_hz: float) -> DesiredTensions:
+        controller = make_controller(_controller_params(ccfg, rate_hz=update_hz), rig, model)
+        controller.reset()
+        return TwinFeedback(controller)
+    return feedback
 
 
 def _check_stiffness(params: TwinParams, lengths: np.ndarray) -> None:
@@ -300,21 +318,7 @@ def run(ctx: StageContext) -> dict:
     base = _twin_params(scfg, rig_cfg)  # type: ignore[arg-type]
     _check_stiffness(base, cable_lengths(rig, ref[:, :3], rotation_rpy(ref[:, 3:6])))
 
-    if scfg["desired_source"] == "model":
-        params = _controller_params(ccfg)  # type: ignore[arg-type]
-        profile, _ = model_profile(Plant(model, float(ccfg["plant_dt_s"])), make_controller(params, rig, model),
-                                   traj.t, ref)
-        if profile.failures:
-            log.warning("[fusion] the model run had %d QP failures (tensions held)", profile.failures)
-
-        def desired(update_hz: float):  # noqa: ANN202 - the same profile at every update rate
-            return profile
-    else:
-        def desired(update_hz: float):  # noqa: ANN202
-            c = make_controller(_controller_params(ccfg, rate_hz=update_hz), rig, model)  # type: ignore[arg-type]
-            c.reset()
-            return TwinFeedback(c)
-
+    desired = _desired_source(scfg["desired_source"], ccfg, rig, model, traj.t, ref)  # type: ignore[arg-type]
     primary = (float(scfg["update_hz"]), scfg["feedback"])
     plan: dict[str, TwinParams] = {f"hz{hz:g}_{fb}": replace(base, update_hz=hz, feedback=fb)
                                    for hz, fb in (*COMPARE, primary)}

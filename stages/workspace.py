@@ -59,7 +59,7 @@ def _case_metrics(m: CaseMap) -> dict[str, Any]:
         "feasible_line_pct": _pct(line_feasible),
         "line_vs_segment": {"line_only": int(np.sum(v["line_cable_cable"] & ~v["cable_cable"])),
                             "segment_only": int(np.sum(v["cable_cable"] & ~v["line_cable_cable"]))},
-        "fcl": {"poses": m.fcl_poses, **m.fcl},
+        "fcl": {"poses": m.fcl_poses, **m.fcl, "differ": m.differ},
     }
 
 
@@ -67,6 +67,7 @@ def _trends(rig: Rig, own: list[float], cfg: dict[str, Any], frame_section: floa
     """Map the six +-50 % variants of this rig on the coarse trend grid and check the seed's statements."""
     step = cfg["trends_grid_step_m"]
     positions = grid_positions(rig.frame_size, step, cfg["grid"])
+    log.info("[workspace] trend check: D0 and six +-50 %% variants of this rig on a %g m grid", step)
     table: dict[str, list[float]] = {}
     for name in ["d0", *VARIANTS]:
         design = rig if name == "d0" else variant(rig, name)
@@ -74,7 +75,9 @@ def _trends(rig: Rig, own: list[float], cfg: dict[str, Any], frame_section: floa
                          chunk=cfg["chunk"])
         table[name] = [_pct(m.verdicts["feasible"]) for m in maps]
     checks = check_trends(table, cfg["cases"])
-    return {"grid_step_m": step, "table": table, "this_design_full_grid": own, "checks": checks,
+    return {"basis": "this rig and its six +-50 % variants (h, w, c) on the trend grid; for rig d0 these are the "
+                     "seed's designs. The full-resolution check over a rig sweep: pipeline.rig.trends.check_trends",
+            "grid_step_m": step, "table": table, "this_design_full_grid": own, "checks": checks,
             "holds": sum(c["holds"] for c in checks), "total": len(checks),
             "paper_holds": sum(c.get("paper_holds", False) for c in checks)}
 
@@ -120,11 +123,10 @@ def run(ctx: StageContext) -> dict[str, Any]:
 def _fcl_summary(maps: list[CaseMap]) -> dict[str, Any]:
     checks = sorted({k for m in maps for k in m.fcl})
     total = sum(m.fcl_poses for m in maps)
-    per = {k: {"agree": sum(m.fcl[k]["agree"] for m in maps), "fast_only": sum(m.fcl[k]["fast_only"] for m in maps),
-               "fcl_only": sum(m.fcl[k]["fcl_only"] for m in maps)} for k in checks}
+    per = {k: {f: sum(m.fcl[k][f] for m in maps) for f in ("agree", "ties", "fast_only", "fcl_only")} for k in checks}
     disagree = sum(v["fast_only"] + v["fcl_only"] for v in per.values())
     return {"sample_per_case": maps[0].fcl_poses if maps else 0, "poses": total, "checks": per,
-            "disagreements": disagree,
+            "disagreements": disagree, "ties": sum(v["ties"] for v in per.values()),
             "agreement_pct": round(100.0 * (1 - disagree / (total * len(checks))), 4) if total and checks else None}
 
 

@@ -25,7 +25,7 @@ def choices_table(run: RunInfo) -> Table:
     """Selected option of every config group, marking those chosen on the command line."""
     overridden = {o.split("=", 1)[0].lstrip("+~") for o in run.overrides}
     rows: list[list[Any]] = []
-    for group, option in run.choices.items():
+    for group, option in sorted(run.choices.items(), key=lambda kv: (kv[0].startswith("hydra/"), kv[0])):
         if group.startswith("hydra/") and group not in SHOWN_HYDRA_GROUPS:
             continue
         mark = "yes" if group in overridden or any(k.startswith(f"{group}.") for k in overridden) else ""

@@ -6,11 +6,11 @@ python-fcl objects, rebuilt per pose (cable lengths change):
   the capsules' axis-aligned bounding boxes, vectorised over poses (the python-fcl broadphase manager
   returns fresh wrapper objects to its callback, so pairs could not be filtered by cable); narrowphase:
   fcl.collide.
-* cable-solid: each cable's centreline without its first and last TRIM_M (where it touches the platform
-  and the pulley corner by construction) as a zero-radius capsule; contact iff its FCL distance to the
-  platform box is <= GAP_M, or it collides with a mesh (thickened to GAP_M). This is the geometric
-  meaning of the angle test of §3.1.3: a cable leaving the box at clearance angle phi is at distance
-  TRIM_M sin(phi) from it after TRIM_M.
+* cable-platform: each cable's centreline without its first and last TRIM_M (where it touches the
+  platform and the pulley corner by construction), as a sliver triangle of width RIBBON_M, all eight in
+  one BVH; contact iff its FCL distance to the platform box (a 12-triangle BVH) is <= GAP_M, or a
+  trimmed centreline starts inside the box. This is the geometric meaning of the angle test of §3.1.3:
+  a cable leaving the box at clearance angle phi is TRIM_M sin(phi) from it after TRIM_M.
 * obstacles: triangle meshes (trimesh) as fcl.BVHModel, fixed in the world (the frame members) or
   carried by the platform (a payload); contact means intersection (fcl.collide: cheap for distant
   meshes, where a distance query would traverse both BVHs). A platform-carried mesh is not tested

@@ -35,6 +35,10 @@ TRIM_M = 1e-3
 GAP_M = 1e-6
 """A trimmed cable centreline closer than this to a solid is in contact."""
 
+TOUCH_M = 1e-9
+"""Round-off allowance of the box tests: solids within this distance touch (grid poses can put a platform
+face exactly on a frame face)."""
+
 GRAZE = GAP_M / TRIM_M
 """Clearance (rad, small-angle) at or below which a cable leaving the platform counts as touching it."""
 
@@ -175,25 +179,33 @@ def segment_box_contact(p0: np.ndarray, p1: np.ndarray, lo: np.ndarray, hi: np.n
     return np.any((t_in <= t_out) & (t_out >= 0.0) & (t_in <= 1.0), axis=-1)
 
 
-def box_box_contact(p: np.ndarray, R: np.ndarray, half: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
-    """Whether oriented boxes (centre p (N,3), axes R (N,3,3), half extents (3,)) touch any axis-aligned
-    box [lo_b, hi_b] (B,3): separating-axis test on the 15 face and edge-cross axes; (N,)."""
+def box_box_slack(p: np.ndarray, R: np.ndarray, half: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """Separating-axis slack of oriented boxes (centre p (N,3), axes R (N,3,3), half extents (3,)) against
+    axis-aligned boxes [lo_b, hi_b] (B,3): min over boxes of the largest gap along the 15 face and
+    edge-cross axes; > 0 separated, <= 0 overlapping or touching; (N,)."""
     centre, ext = (lo + hi) / 2.0, (hi - lo) / 2.0
     Rt = np.swapaxes(R, 1, 2)                                            # rows: the box axes
     eye = np.broadcast_to(np.eye(3), R.shape)
     cross = np.cross(eye[:, :, None, :], Rt[:, None, :, :]).reshape(-1, 9, 3)
-    axes = np.concatenate([eye, Rt, cross], axis=1)                      # (N,15,3)
+    norm = np.linalg.norm(cross, axis=-1, keepdims=True)
+    cross = np.where(norm > 1e-9, cross / np.maximum(norm, 1e-300), 0.0)  # parallel edges: no axis
+    axes = np.concatenate([eye, Rt, cross], axis=1)                      # (N,15,3) unit or zero
     gap = centre[None, :, :] - p[:, None, :]                             # (N,B,3)
     dist = np.abs(np.einsum("nab,nkb->nka", axes, gap))                  # (N,B,15)
     r_obb = np.abs(axes @ R) @ half                                      # (N,15)
     r_aabb = np.abs(axes) @ ext.T                                        # (N,15,B)
-    separated = dist > r_obb[:, None, :] + np.swapaxes(r_aabb, 1, 2)
-    return np.any(~np.any(separated, axis=-1), axis=-1)
+    slack = dist - r_obb[:, None, :] - np.swapaxes(r_aabb, 1, 2)
+    return slack.max(axis=-1).min(axis=-1)
+
+
+def box_box_contact(p: np.ndarray, R: np.ndarray, half: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """Whether oriented boxes touch any of the axis-aligned boxes (:func:`box_box_slack` <= TOUCH_M); (N,)."""
+    return box_box_slack(p, R, half, lo, hi) <= TOUCH_M
 
 
 def frame_contact(rig: Rig, section: float, p: np.ndarray, R: np.ndarray) -> np.ndarray:
     """(N,) bool: the platform box, or a cable centreline without its first and last TRIM_M, meets a
-    frame member (closed boxes: touching counts); p (N,3), R (N,3,3)."""
+    frame member (closed boxes: touching, to within TOUCH_M of round-off, counts); p (N,3), R (N,3,3)."""
     lo, hi = member_boxes(rig.frame_size, section)
     half = np.array([rig.width, rig.width, rig.height]) / 2.0
     start = p[:, None, :] + np.einsum("nij,kj->nki", R, rig.attachments)
@@ -203,7 +215,7 @@ def frame_contact(rig: Rig, section: float, p: np.ndarray, R: np.ndarray) -> np.
     # a thread with both ends inside the cube shrunk by GAP_M stays there (convexity): only test the others
     test = ~(_in_cube(p0, rig.frame_size, GAP_M) & _in_cube(p1, rig.frame_size, GAP_M))
     threads = np.zeros(p0.shape[:2], dtype=bool)
-    threads[test] = segment_box_contact(p0[test], p1[test], lo, hi)
+    threads[test] = segment_box_contact(p0[test], p1[test], lo - TOUCH_M, hi + TOUCH_M)
     return box_box_contact(p, R, half, lo, hi) | threads.any(axis=-1)
 
 

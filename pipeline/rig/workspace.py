@@ -16,7 +16,8 @@ from pipeline.rig.collision import CollisionScene, frame_members
 from pipeline.rig.feasibility import TensionSpace, feasible_in, tension_space
 from pipeline.rig.geometry import Rig
 from pipeline.rig.kinematics import rotation_rpy
-from pipeline.rig.interference import GAP_M, cable_cable, cable_platform, frame_contact
+from pipeline.rig.interference import (GAP_M, PAIRS, TRIM_M, box_box_slack, cable_cable, cable_platform, frame_contact,
+                                       member_boxes, platform_clearance, segment_distance, shared_nodes)
 from pipeline.rig.statics import gravity_wrench
 
 CHUNK = 16384
@@ -122,6 +123,10 @@ def _platform_inside(rig: Rig, p: np.ndarray, R: np.ndarray) -> np.ndarray:
 COMPARED = ("cable_cable", "cable_platform", "frame")
 """Fast-path verdicts compared with the FCL reference."""
 
+TIE_M = 1e-7
+"""A disagreement with FCL whose analytic margin is within this distance of the contact threshold is a
+tie: decided by round-off or FCL's own tolerance (its capsule test misjudged 25 nm here)."""
+
 
 @dataclass(frozen=True)
 class CaseMap:
@@ -129,8 +134,9 @@ class CaseMap:
 
     rpy_deg: tuple[float, float, float]
     verdicts: dict[str, np.ndarray]
-    fcl: dict[str, dict[str, int]]     # per compared check: {"agree", "fast_only", "fcl_only"}
+    fcl: dict[str, dict[str, int]]     # per compared check: {"agree", "ties", "fast_only", "fcl_only"}
     fcl_poses: int
+    differ: list[dict]                 # the sampled poses where fast path and FCL disagree
 
 
 def fcl_reference(rig: Rig, p: np.ndarray, R: np.ndarray, frame_section: float | None) -> dict[str, np.ndarray]:
@@ -142,10 +148,34 @@ def fcl_reference(rig: Rig, p: np.ndarray, R: np.ndarray, frame_section: float |
     return ref
 
 
-def agreement(fast: dict[str, np.ndarray], ref: dict[str, np.ndarray]) -> dict[str, dict[str, int]]:
-    """Per check: poses where fast and reference agree, and where only one of them reports contact."""
-    return {k: {"agree": int(np.sum(fast[k] == ref[k])), "fast_only": int(np.sum(fast[k] & ~ref[k])),
-                "fcl_only": int(np.sum(~fast[k] & ref[k]))} for k in ref}
+def contact_margins(rig: Rig, p: np.ndarray, R: np.ndarray, frame_section: float | None) -> dict[str, np.ndarray]:
+    """Signed distance (m) of each analytic verdict from its threshold (< 0: contact) at poses (p, R):
+    min segment distance - d; TRIM_M * min platform clearance - GAP_M; platform-member SAT slack."""
+    R = np.ascontiguousarray(np.broadcast_to(R, (len(p), 3, 3)))
+    start = p[:, None, :] + np.einsum("nij,kj->nki", R, rig.attachments)
+    l = rig.pulleys[None] - start
+    u = l / np.linalg.norm(l, axis=-1, keepdims=True)
+    pairs = PAIRS[~shared_nodes(rig)]
+    i, j = pairs[:, 0], pairs[:, 1]
+    seg = segment_distance(start[:, i], rig.pulleys[i][None], start[:, j], rig.pulleys[j][None])
+    out = {"cable_cable": seg.min(axis=1) - rig.cable_diameter,
+           "cable_platform": TRIM_M * platform_clearance(rig, np.einsum("nji,nkj->nki", R, u)).min(axis=1) - GAP_M}
+    if frame_section:
+        lo, hi = member_boxes(rig.frame_size, frame_section)
+        out["frame"] = box_box_slack(p, R, np.array([rig.width, rig.width, rig.height]) / 2.0, lo, hi)
+    return out
+
+
+def agreement(fast: dict[str, np.ndarray], ref: dict[str, np.ndarray],
+              margin: dict[str, np.ndarray]) -> dict[str, dict[str, int]]:
+    """Per check: poses where fast and reference agree, disagree at a tie (|margin| <= TIE_M), and where
+    only one of them reports contact beyond that."""
+    out = {}
+    for k in ref:
+        tie = (fast[k] != ref[k]) & (np.abs(margin[k]) <= TIE_M)
+        out[k] = {"agree": int(np.sum(fast[k] == ref[k])), "ties": int(tie.sum()),
+                  "fast_only": int(np.sum(fast[k] & ~ref[k] & ~tie)), "fcl_only": int(np.sum(~fast[k] & ref[k] & ~tie))}
+    return out
 
 
 def map_cases(rig: Rig, positions: np.ndarray, cases_rpy_deg: list[tuple[float, float, float]],
@@ -169,7 +199,17 @@ def map_cases(rig: Rig, positions: np.ndarray, cases_rpy_deg: list[tuple[float, 
     maps = []
     for c, R, idx, verdicts, ref in zip(cases_rpy_deg, rotations, samples, results, refs):
         fast = {k: verdicts[k][idx] for k in ("cable_cable", "cable_platform")}
-        if frame_section and n_fcl:
-            fast["frame"] = frame_contact(rig, frame_section, positions[idx], np.broadcast_to(R, (n_fcl, 3, 3)))
-        maps.append(CaseMap(tuple(float(a) for a in c), verdicts, agreement(fast, ref) if n_fcl else {}, n_fcl))
+        p = positions[idx]
+        differ: list[dict] = []
+        stats: dict[str, dict[str, int]] = {}
+        if n_fcl:
+            if frame_section:
+                fast["frame"] = frame_contact(rig, frame_section, p, np.broadcast_to(R, (n_fcl, 3, 3)))
+            margin = contact_margins(rig, p, R, frame_section)
+            stats = agreement(fast, ref, margin)
+            for k in ref:
+                for n in np.nonzero(fast[k] != ref[k])[0][:20]:
+                    differ.append({"check": k, "position_m": p[n].round(6).tolist(), "fast": bool(fast[k][n]),
+                                   "fcl": bool(ref[k][n]), "margin_m": float(margin[k][n])})
+        maps.append(CaseMap(tuple(float(a) for a in c), verdicts, stats, n_fcl, differ))
     return maps

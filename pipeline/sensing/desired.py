@@ -17,9 +17,6 @@ from pipeline.control.base import TensionController
 from pipeline.control.plant import Plant
 from pipeline.control.simulate import Reference, SimResult, simulate
 
-SOURCES = ("model", "twin")
-
-
 class DesiredTensions(Protocol):
     failures: int
 

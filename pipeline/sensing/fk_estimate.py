@@ -8,19 +8,23 @@ w = M q̈ + C q̇ + G the cables must supply (eq. (1.4)–(1.6), corrected):
 
     F(q) = J(q) K (L(q) − L_u) − w = 0,      ∂L/∂q = −Jᵀ blkdiag(I, E(η)),
 
-solved by Newton from q₀ with the Jacobian J K ∂L/∂q (the geometric-stiffness term τ ∂J/∂q is dropped:
-it is τ/L ≈ 30 N/m against k ≈ 10⁴ N/m). The encoder-derived tension is then τ_e = K (L(q̂) − L_u) —
-the IK length of the estimated pose against the encoder length, times the stiffness (seed §4.3, §8.1).
+solved by Newton from q₀ with the exact Jacobian (CasADi): the geometric-stiffness part τ ∂J/∂q matters —
+for yaw the elastic stiffness is only a few times larger. The encoder-derived tension is then
+τ_e = K (L(q̂) − L_u) — the IK length of the estimated pose against the encoder length, times the
+stiffness (seed §4.3, §8.1).
 """
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
+import casadi as ca
 import numpy as np
 
+from pipeline.control.plant import rotation_sx
 from pipeline.rig.dynamics import euler_rate_matrix
 from pipeline.rig.geometry import Rig
-from pipeline.rig.kinematics import cable_lengths, forward_kinematics, rotation_rpy, structure_matrix
+from pipeline.rig.kinematics import forward_kinematics, rotation_rpy, structure_matrix
 
 
 @dataclass(frozen=True)
@@ -54,19 +58,40 @@ def elastic_projector(rig: Rig, pose: np.ndarray, k: np.ndarray) -> np.ndarray:
     return np.eye(8) - A @ np.linalg.solve(J @ K @ A, J @ K)
 
 
+@functools.lru_cache(maxsize=32)
+def _equilibrium_fn(pulleys: bytes, attachments: bytes) -> ca.Function:
+    """(q, L_u, k, w) -> (F = J K (L(q) − L_u) − w, ∂F/∂q, τ = K (L(q) − L_u)), built once per geometry."""
+    a = np.frombuffer(pulleys).reshape(8, 3)
+    b = np.frombuffer(attachments).reshape(8, 3)
+    q, lu, k, w = ca.SX.sym("q", 6), ca.SX.sym("lu", 8), ca.SX.sym("k", 8), ca.SX.sym("w", 6)
+    R = rotation_sx(q[3:])
+    cols, lengths = [], []
+    for ai, bi in zip(a, b):
+        rb = R @ ca.DM(bi)
+        l = ca.DM(ai) - rb - q[:3]
+        L = ca.norm_2(l)
+        cols.append(ca.vertcat(l / L, ca.cross(rb, l / L)))
+        lengths.append(L)
+    tau = k * (ca.vertcat(*lengths) - lu)
+    F = ca.horzcat(*cols) @ tau - w
+    return ca.Function("elastic_equilibrium", [q, lu, k, w], [F, ca.jacobian(F, q), tau])
+
+
 def elastic_equilibrium(rig: Rig, lengths_u: np.ndarray, k: np.ndarray, wrench: np.ndarray,
-                        p: np.ndarray, rpy: np.ndarray, iterations: int = 3) -> tuple[np.ndarray, np.ndarray]:
+                        p: np.ndarray, rpy: np.ndarray, iterations: int = 4,
+                        tol: float = 1e-12) -> tuple[np.ndarray, np.ndarray]:
     """Newton iterations on F(q) = J K (L(q) − L_u) − w from (p, rpy); returns (q (6,), τ (8,))."""
+    fn = _equilibrium_fn(np.ascontiguousarray(rig.pulleys, dtype=float).tobytes(),
+                         np.ascontiguousarray(rig.attachments, dtype=float).tobytes())
     q = np.r_[p, rpy].astype(float)
-    K = np.asarray(k, dtype=float)
+    lu, K, w = (np.asarray(v, dtype=float) for v in (lengths_u, k, wrench))
     for _ in range(iterations):
-        R = rotation_rpy(q[3:])
-        J = structure_matrix(rig, q[:3], R)[0]
-        tau = K * (cable_lengths(rig, q[:3], R)[0] - lengths_u)
-        A = length_jacobian(rig, q[:3], q[3:])
-        q = q + np.linalg.solve(J @ (K[:, None] * A), -(J @ tau - wrench))
-    R = rotation_rpy(q[3:])
-    return q, K * (cable_lengths(rig, q[:3], R)[0] - lengths_u)
+        F, dF, _ = (np.asarray(v) for v in fn(q, lu, K, w))
+        step = np.linalg.solve(dF, -F.ravel())
+        q = q + step
+        if np.max(np.abs(step)) < tol:
+            break
+    return q, np.asarray(fn(q, lu, K, w)[2]).ravel()
 
 
 FK_GRAD_TOL = 1e-9

@@ -31,8 +31,8 @@ from pipeline.control.plant import PlatformModel, rotation_sx
 from pipeline.rig.geometry import Rig
 from pipeline.rig.kinematics import cable_lengths, rotation_rpy
 from pipeline.sensing import cable
-from pipeline.sensing.desired import DesiredTensions
 from pipeline.sensing.complementary import Complementary, LowPass, lowpass_alpha
+from pipeline.sensing.desired import DesiredTensions
 from pipeline.sensing.fk_estimate import elastic_projector, encoder_estimate
 from pipeline.sensing.kalman import (JointKalman, KalmanParams, PerCableKalman, encoder_tension_covariance,
                                      motor_accel_std)
@@ -44,6 +44,7 @@ log = logging.getLogger(__name__)
 
 FEEDBACKS = ("loadcell", "fused")
 FILTERS = ("per_cable", "joint")
+FEEDFORWARDS = ("kinematic", "none")
 NZ = 28
 """Twin state size: platform q, q̇ (12), winch angles and speeds (16)."""
 ESTIMATORS = ("loadcell", "lowpass", "encoder", "complementary", "kalman_per_cable", "kalman_joint")
@@ -111,6 +112,8 @@ class TwinParams:
     def __post_init__(self) -> None:
         if self.feedback not in FEEDBACKS:
             raise ValueError(f"TwinParams.feedback: one of {FEEDBACKS}, got {self.feedback!r}")
+        if self.feedforward not in FEEDFORWARDS:
+            raise ValueError(f"TwinParams.feedforward: one of {FEEDFORWARDS}, got {self.feedforward!r}")
         if self.pid.mode not in ("simc", "fixed"):
             raise ValueError(f"TwinParams.pid.mode: one of ('simc', 'fixed'), got {self.pid.mode!r}")
         if self.fusion.mode not in FILTERS:

@@ -23,5 +23,5 @@ def pytest_terminal_summary(terminalreporter) -> None:  # type: ignore[no-untype
     faults = [r for r in ours if "test_config_fuzz.py" not in r.nodeid]
     terminalreporter.write_line(
         f"reliability: {STATS['fuzzed']} invalid configs fuzzed in-process, {STATS['fuzzed_cli']} through the CLI, "
-        f"{STATS['valid']} valid ones accepted, {STATS['sweep']} per-key sweep cases; "
-        f"{len(faults)} fault-case tests passed")
+        f"{STATS['valid']} valid ones accepted, {STATS['sweep']} per-key sweep cases; {len(faults)} fault-case "
+        f"tests passed (within them {STATS['tamper_cases']} tampered files, {STATS['data_cases']} damaged inputs)")

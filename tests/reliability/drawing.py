@@ -103,8 +103,7 @@ def rule_of(group: str, key: str) -> tuple[Meaning, str, Rule] | None:
         return None
     for prefix, other in meaning.delegated.items():
         if key.startswith(prefix + "."):
-            found = rule_of(other, key.removeprefix(prefix + "."))
-            return found
+            return rule_of(other, key.removeprefix(prefix + "."))
     text = meaning.rules.get(key)
     return None if text is None else (meaning, key, rule(text))
 
@@ -235,7 +234,15 @@ def meaning_invalid(r: Rule) -> st.SearchStrategy[Any] | None:
         if r.choices:
             parts.append(st.text(string.ascii_lowercase + "_", min_size=1, max_size=10).filter(
                 lambda s: s not in r.choices and s not in SPECIAL))
+    elif r.kind == "rows":
+        if r.nonempty:
+            parts.append(st.just([]))
+        row = st.lists(st.floats(-90, 90, **_FLOAT), max_size=r.length + 2).filter(lambda v: len(v) != r.length)
+        parts.append(st.lists(row, min_size=1, max_size=3))
     elif r.kind == "list":
+        if r.distinct:
+            parts.append(st.lists(st.integers(1, 9), min_size=r.length - 1, max_size=r.length - 1).map(
+                lambda v: v + v[:1]))
         item = st.integers(-1000, 1000) if r.int_items else st.floats(-1e3, 1e3, **_FLOAT)
         good = st.integers(1, 100) if r.int_items else st.floats(1.0, 100.0, **_FLOAT)
         parts.append(st.lists(item, max_size=r.length + 2).filter(lambda v: len(v) != r.length))
@@ -345,7 +352,7 @@ def invalid_draw(draw: st.DrawFn, group: str) -> Draw:
         key, r = draw(st.sampled_from(keys))
         value = draw(meaning_invalid(r))  # type: ignore[arg-type]
         named = expected_names(group, option, key, value)
-        assert key in named or named, (key, value, named)
+        assert key in named, (key, value, named)  # breaking a key's own rule always names it (among others)
         return Draw(group, option, key, render(value), named, "meaning")
     if category == "relation" and (keys := _relational_keys(group, option)):
         key = draw(st.sampled_from(keys))
@@ -421,9 +428,11 @@ def boundary_values(r: Rule, good: Any = None) -> list[Any]:
         return items
     if r.kind == "str":
         return ([""] if r.nonempty else []) + (["bogus"] if r.choices else [])
+    if r.kind == "rows":
+        return ([[]] if r.nonempty else []) + [[[0.0, 0.0]], [[0.0, 0.0, 0.0, 0.0]]]
     if r.kind == "list":
         ok = good if isinstance(good, list) and len(good) == r.length else [1] * r.length
-        out: list[Any] = [ok[:-1], ok + ok[-1:]]
+        out: list[Any] = [ok[:-1], ok + ok[-1:]] + ([ok[:-1] + ok[:1]] if r.distinct else [])
         if r.ordered:
             out.append([1.0, 0.0])
         out += [ok[:-1] + [v] for v in items] + [[v] + ok[1:] for v in items]

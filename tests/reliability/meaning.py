@@ -4,11 +4,13 @@ Every leaf of every group's ``Schema`` (and every option's composed tree) must h
 ``test_every_key_has_a_declared_meaning`` fails, listing the keys, when a group gains keys nobody has
 described. Rules are short strings:
 
-    num | int | str | bool | pair | listN | any    the kind (pair = list2: a list of two numbers)
+    num | int | str | bool | pair | listN | rowsN | any    the kind (pair = list2: a list of two numbers;
+                                           rowsN: a list of lists of N numbers)
     ?kind                                  null is allowed as well
     >x  >=x  <x  <=x  !=x                  bounds (on each item, for a pair)
     nonempty, choice=a|b                   strings
-    ordered, int                           pair: low <= high; integer items
+    ordered, int, distinct                 lists: low <= high; integer items; no repeats
+    nonempty                               also: rows, at least one
 
 Relations between keys are ``Cross`` (checkable here: the keys, the key the error may name, the test) or
 ``Coupled`` (physics we do not re-derive here: any of ``named`` may be reported when one of ``keys`` is
@@ -37,13 +39,14 @@ class Rule:
     nonempty: bool = False
     ordered: bool = False
     int_items: bool = False
+    distinct: bool = False
 
 
 def rule(text: str) -> Rule:
     head, *tokens = text.split()
     optional = head.startswith("?")
     kind = head.lstrip("?")
-    bounds, choices, nonempty, ordered, int_items = [], (), False, False, False
+    bounds, choices, nonempty, ordered, int_items, distinct = [], (), False, False, False, False
     for tok in tokens:
         if tok == "nonempty":
             nonempty = True
@@ -51,15 +54,17 @@ def rule(text: str) -> Rule:
             ordered = True
         elif tok == "int":
             int_items = True
+        elif tok == "distinct":
+            distinct = True
         elif tok.startswith("choice="):
             choices = tuple(tok.removeprefix("choice=").split("|"))
         else:
             op = next(o for o in (">=", "<=", "!=", ">", "<") if tok.startswith(o))
             bounds.append((op, float(tok[len(op):])))
-    length = 2 if kind == "pair" else int(kind[4:]) if kind.startswith("list") else 0
-    kind = "list" if length else kind
-    assert kind in ("num", "int", "str", "bool", "list", "any"), text
-    return Rule(kind, length, optional, tuple(bounds), choices, nonempty, ordered, int_items)
+    length = 2 if kind == "pair" else int(kind[4:]) if kind[:4] in ("list", "rows") else 0
+    kind = ("rows" if kind.startswith("rows") else "list") if length else kind
+    assert kind in ("num", "int", "str", "bool", "list", "rows", "any"), text
+    return Rule(kind, length, optional, tuple(bounds), choices, nonempty, ordered, int_items, distinct)
 
 
 _OPS: dict[str, Callable[[float, float], bool]] = {
@@ -83,8 +88,13 @@ def satisfied(r: Rule, v: Any) -> bool:
         return isinstance(v, bool)
     if r.kind == "str":
         return isinstance(v, str) and (not r.nonempty or v != "") and (not r.choices or v in r.choices)
+    if r.kind == "rows":
+        return (isinstance(v, list) and (len(v) > 0 or not r.nonempty)
+                and all(isinstance(row, list) and len(row) == r.length and all(_number(x) for x in row) for row in v))
     if r.kind == "list":
         if not (isinstance(v, list) and len(v) == r.length and all(_number(x, r.int_items) for x in v)):
+            return False
+        if r.distinct and len(set(v)) < len(v):
             return False
         return all(_OPS[op](x, b) for x in v for op, b in r.bounds) and (not r.ordered or v[0] <= v[1])
     if not _number(v, r.kind == "int"):
@@ -161,6 +171,7 @@ CONTROLLER = Meaning(
            "plant_dt_s": "num >0", "solver": f"str choice={'|'.join(PLUGINS)}", "penalty": "num >0",
            "decay_rate": "num >0", "q_pos": "num >0", "q_vel": "num >0", "r_input": "num >0", "epsilon": "num >0",
            "margin_weight": "num >=0", "disturbance_observer": "bool", "observer_bandwidth_rad_s": "num >0",
+           "tracking_weights": "list6 >0", "observer_rotations": "bool",
            "kp": "num >0", "kd": "num >0"},
     cross=[Cross(("rate_hz", "plant_dt_s"),  # the controller period is a whole number (>= 1) of plant steps
                  lambda g: (r := 1 / (g["rate_hz"] * g["plant_dt_s"])) >= 0.5 and round(r) >= 1
@@ -204,7 +215,8 @@ CAMERA = Meaning(
         "look": "any", "look.background": "num >=0 <=255", "look.foreground": "num >=0 <=255",
         "look.blur_sigma_px": "num >=0", "look.exposure": "num >0",
         "detector": "str choice=contours|blob", "downscale": "int >=1", "refine_centroids": "bool",
-        "small_tilt_deg": "num >0", "fallback": "str choice=sqpnp|ippe", "seed": "int >=0",
+        "small_tilt_deg": "num >0", "fallback": "str choice=none|sqpnp|ippe", "seed": "int >=0",
+        "detector_compare_frames": "int >=1",
         "case1": "any", "case1.frames": "int >=1", "case1.roll_deg": "pair", "case1.pitch_deg": "pair",
         "case1.yaw_deg": "pair", "case2": "any", "case2.frame_rate_hz": "num >0", "case2.max_frames": "int >=0",
         "offset": "any", "offset.frames": "int >=1", "offset.seed": "int >=0",
@@ -265,9 +277,56 @@ S4 = Meaning(
                      + ("pipe.diameter_m", "pipe.contact_tolerance_m", "mass", "gravity"),
                      ("pipe.diameter_m", "geometry.arm_length_m", "geometry.arm_angle_deg"))])
 
+# --- workspace: pipeline/schemas/workspace.py, conf/workspace/default.yaml (Table 3.1 cases in degrees) -------
+WORKSPACE = Meaning(
+    rules={"grid_step_m": "num >0", "grid": "str choice=cells|nodes", "cases": "rows3 nonempty",
+           "fcl_sample": "int >=0", "seed": "int >=0", "frame_member_m": "num >=0", "meshes": "any",
+           "trends_grid_step_m": "num >=0", "threads": "int >=1", "chunk": "int >=1", "mcap_points_max": "int >=0",
+           "figure_points_max": "int >=0"})
+
+
+# --- sensors: pipeline/schemas/sensors.py, conf/sensors/hardware.yaml (rates in Hz, probabilities in [0, 1)) ---
+def _divides(rate: float, loop: float) -> bool:
+    ratio = loop / rate
+    return abs(ratio - round(ratio)) < 1e-9 and round(ratio) >= 1
+
+
+_MOTOR = ("stall_torque_nm", "no_load_speed_rpm", "stall_current_a", "supply_voltage_v", "gear_ratio", "encoder_cpr",
+          "rotor_inertia_kgm2", "roller_radius_m")
+SENSORS = Meaning(
+    rules={
+        "name": "str nonempty", "update_hz": "num >0", "feedback": "str choice=loadcell|fused",
+        "desired_source": "str choice=model|twin", "feedforward": "str choice=kinematic|none", "loop_hz": "num >0",
+        "sim_dt_s": "num >0", "seed": "int", "ablation": "bool",
+        "motor": "any", **{f"motor.{k}": "num >0" for k in _MOTOR}, "motor.deadband_v": "num >=0",
+        "cable": "any", **{f"cable.{k}": "num >=0" for k in ("series_compliance_m_per_n", "damping_n_s_per_m",
+                                                             "homing_error_m", "stiffness_error")},
+        "loadcell": "any", "loadcell.rate_hz": "num >0", "loadcell.latency_s": "num >=0 <1",
+        "loadcell.noise_sigma": "list8 >0", "loadcell.noise_unit": "str choice=kgf|N",
+        "loadcell.sensor_ids": "list8 int distinct", "loadcell.fit": "str choice=plain|robust",
+        "loadcell.lowpass_hz": "num >0",
+        "pid": "any", "pid.mode": "str choice=simc|fixed", "pid.tau_c_factor": "num >0", "pid.kp": "num >=0",
+        "pid.ki": "num >=0", "pid.kd": "num >=0", "pid.derivative_filter_s": "num >0", "pid.limit_v": "num >0",
+        "pid.reset_on_update": "bool",
+        "fusion": "any", "fusion.filter": "str choice=per_cable|joint", "fusion.process_voltage_v": "num >0",
+        "fusion.offset_walk_n_per_sqrt_s": "num >0", "fusion.encoder_model_std_n": "num >0",
+        "fusion.complementary_hz": "num >0", "fusion.fk_hz": "num >0",
+        "dropouts": "any", **{f"dropouts.{k}": "num >=0 <1" for k in ("packet_loss", "nan_prob", "encoder_loss")},
+        "dropouts.outage_start_s": "num >=0", "dropouts.outage_s": "num >=0",
+    },
+    cross=[
+        Cross(("update_hz", "loop_hz"), lambda g: _divides(g["update_hz"], g["loop_hz"])),
+        Cross(("loadcell.rate_hz", "loop_hz"), lambda g: _divides(g["loadcell"]["rate_hz"], g["loop_hz"])),
+        Cross(("fusion.fk_hz", "loop_hz"), lambda g: _divides(g["fusion"]["fk_hz"], g["loop_hz"])),
+        Cross(("loop_hz",), lambda g: _divides(10.0, g["loop_hz"])),  # the seed's 1 Hz and 10 Hz tests must run
+        Cross(("sim_dt_s", "loop_hz"), lambda g: _divides(1.0 / g["loop_hz"], 1.0 / g["sim_dt_s"])),
+        Cross(("motor.deadband_v", "motor.supply_voltage_v"),
+              lambda g: g["motor"]["deadband_v"] < g["motor"]["supply_voltage_v"]),
+    ])
+
 MEANINGS: dict[str, Meaning] = {"calibration": CALIBRATION, "camera": CAMERA, "controller": CONTROLLER,
-                                "landing": LANDING, "report": REPORT, "rig": RIG, "s4": S4,
-                                "trajectory": TRAJECTORY}
+                                "landing": LANDING, "report": REPORT, "rig": RIG, "s4": S4, "sensors": SENSORS,
+                                "trajectory": TRAJECTORY, "workspace": WORKSPACE}
 
 # --- top-level keys: pipeline/config.py --------------------------------------------------------------------
 TOP_LEVEL_INVALID = [

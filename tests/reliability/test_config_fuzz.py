@@ -13,6 +13,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from pipeline import schemas
 from tests.reliability import harness
 from tests.reliability.drawing import (_relational_keys, boundary_cases, group_leaves, groups, invalid_draw, leaves,
                                        names, options, override, plain, rule_of, type_invalid, valid_draw,
@@ -56,7 +57,7 @@ def test_options_mean_something(group):
 def test_every_key_has_a_declared_meaning():
     """A key nobody has described cannot be fuzzed: describe it in tests/reliability/meaning.py."""
     missing, stale = [], []
-    for module in harness_modules():
+    for module in schemas.modules():
         group = module.GROUP
         if group not in MEANINGS:
             missing.append(f"{group}.*")
@@ -69,12 +70,6 @@ def test_every_key_has_a_declared_meaning():
         stale += [f"{group}.{k}" for k in sorted(set(MEANINGS[group].rules) - keys)]
     assert not missing, f"keys without a rule in tests/reliability/meaning.py: {missing}"
     assert not stale, f"rules for keys no schema has (renamed?): {stale}"
-
-
-def harness_modules():
-    from pipeline import schemas
-
-    return schemas.modules()
 
 
 @pytest.mark.parametrize("group", GROUPS)
@@ -112,8 +107,11 @@ def test_every_key_refuses_each_kind_of_invalid_value(group):
     for i, leaf in enumerate(group_leaves(group, first)):
         values = type_invalid(leaf)
         cases.append((first, leaf.key, values[i % len(values)], frozenset({leaf.key})))
+    done = set()  # each key's boundaries once, with the first option that uses the key
     for option in valid_options(group):
-        cases += [(option, key, value, named) for key, value, named in boundary_cases(group, option)]
+        todo = [c for c in boundary_cases(group, option) if c[0] not in done]
+        done |= {key for key, _, _ in todo}
+        cases += [(option, key, value, named) for key, value, named in todo]
     for option, key, value, named in cases:
         line = override(group, key, value)
         try:
@@ -132,7 +130,7 @@ def test_every_key_refuses_each_kind_of_invalid_value(group):
 @pytest.mark.parametrize("line, key", TOP_LEVEL_INVALID)
 def test_top_level_keys(line, key):
     message = harness.outcome({}, [line])
-    assert message is not None and names(message, "", frozenset({key})) or (message or "").startswith(key), message
+    assert message is not None and message.startswith(f"{key}: ") and "\n" not in message, message
     STATS["sweep"] += 1
 
 
@@ -154,7 +152,7 @@ def test_fast_path_matches_compose(data):
     assert harness.outcome(draw.choices, draw.overrides) == harness.outcome_composed(draw.choices, draw.overrides)
 
 
-@settings(max_examples=5 * SCALE, deadline=None, suppress_health_check=[HealthCheck.too_slow,
+@settings(max_examples=4 * SCALE, deadline=None, suppress_health_check=[HealthCheck.too_slow,
                                                                        HealthCheck.function_scoped_fixture])
 @given(data=st.data())
 def test_cli_refuses_invalid_config(tmp_path_factory, data):

@@ -52,6 +52,7 @@ def check_page(page: Path, screenshot: Path, profile: Path) -> list[str]:
 
     Saves a full-width screenshot of the page to ``screenshot``.
     """
+    page = page.resolve()
     probe = page.with_name("_browser_check.html")
     probe.write_text(page.read_text().replace("</body>", CHECK + "\n</body>"))
     try:

@@ -1,10 +1,14 @@
-"""A small sweep through the basic (sequential), joblib and submitit_local launchers: same results."""
+"""A small sweep through the basic (sequential), joblib and submitit_local launchers: same results.
+
+Slow: six pipeline processes (each imports every stage), about 20-50 s on the shared 2-core machine.
+"""
 import json
 
 import pytest
 
 from tests.helpers import run_pipeline
 
+pytestmark = pytest.mark.slow
 SWEEP = ("stages=[calibration]", "calibration.outlier_z=3,4")
 LAUNCHERS = {"sequential": (), "joblib": ("hydra/launcher=joblib", "hydra.launcher.n_jobs=2"),
              "submitit_local": ("hydra/launcher=submitit_local", "hydra.launcher.timeout_min=10")}

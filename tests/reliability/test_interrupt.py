@@ -1,0 +1,167 @@
+"""Interrupted runs: SIGKILL in the middle of a stage, rerun, and nothing is lost or half-kept.
+
+The victim is a real stage with an upstream one (control needs trajectory), killed as soon as its
+scratch directory ``<cache>/<stage>/.tmp-*`` has existed for a moment. The rerun must complete, reuse the
+upstream entry, recompute the victim, clear the scratch left behind, and produce the artifacts of an
+uninterrupted run in the same place (same cache path, so the config stored in MCAP metadata is equal).
+"""
+from __future__ import annotations
+
+import json
+import os
+import signal
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from pipeline.runner import entry_problem, registry
+from tests.reliability import harness
+
+VICTIMS = [  # (stage, overrides keeping it a few seconds long), first registered one wins
+    ("control", ("trajectory.duration_s=4.0", "trajectory.ramp_s=0.5")),
+    ("trajectory", ("trajectory=perry_ss6",)),
+    ("calibration", ()),
+]
+VOLATILE = {"solve_us"}
+"""Wall-clock measurements (metric keys / table columns) that differ between any two runs."""
+
+
+def victim() -> tuple[str, tuple[str, ...]]:
+    known = registry()
+    return next((name, ov) for name, ov in VICTIMS if name in known)
+
+
+def _drop(obj):
+    if isinstance(obj, dict):
+        return {k: _drop(v) for k, v in obj.items() if k not in VOLATILE}
+    if isinstance(obj, list):
+        return [_drop(v) for v in obj]
+    return obj
+
+
+def same_artifacts(a: Path, b: Path) -> list[str]:
+    """Files of two stage directories that differ (beyond VOLATILE keys and columns)."""
+    fa, fb = harness.manifest(a)["files"], harness.manifest(b)["files"]
+    if set(fa) != set(fb):
+        return [f"file sets differ: {sorted(set(fa) ^ set(fb))}"]
+    differ = []
+    for rel in sorted(fa):
+        if fa[rel] == fb[rel]:
+            continue
+        if rel.endswith(".json"):
+            if _drop(json.loads((a / rel).read_text())) == _drop(json.loads((b / rel).read_text())):
+                continue
+        elif rel.endswith(".parquet"):
+            ta, tb = pd.read_parquet(a / rel), pd.read_parquet(b / rel)
+            cols = [c for c in ta.columns if c not in VOLATILE]
+            if list(ta.columns) == list(tb.columns) and ta[cols].equals(tb[cols]):
+                continue
+        differ.append(rel)
+    return differ
+
+
+def kill_mid_stage(proc, scratch_glob: str, home: Path, linger: float) -> bool:
+    """SIGKILL ``proc`` once a scratch directory of the stage has existed for ``linger`` s; False if it ended."""
+    seen = None
+    while proc.poll() is None:
+        if seen is None and any(home.glob(scratch_glob)):
+            seen = time.monotonic()
+        if seen is not None and time.monotonic() - seen >= linger:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+            return True
+        time.sleep(0.005)
+    return False
+
+
+@pytest.fixture(scope="module")
+def interrupted(tmp_path_factory):
+    stage, overrides = victim()
+    base = tmp_path_factory.mktemp("interrupt")
+    cache = base / "cache"
+    args = (f"stages=[{stage}]", *overrides)
+    clean = harness.ok(harness.run(*args, cache_dir=cache, run_dir=base / "clean"))
+    cache.rename(base / "cache-clean")
+    proc = harness.start(*args, cache_dir=cache, run_dir=base / "killed")
+    try:
+        killed = kill_mid_stage(proc, ".tmp-*", cache / stage, linger=0.0 if stage == "calibration" else 0.4)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+        out, err = proc.communicate()
+    assert killed, f"{stage} finished before it could be killed:\n{out[-2000:]}\n{err[-2000:]}"
+    state = {"entries": harness.entries(cache), "scratch": harness.scratch(cache),
+             "killed_complete": harness.marked_complete(base / "killed"), "killed_stdout": out}
+    rerun = harness.ok(harness.run(*args, cache_dir=cache, run_dir=base / "rerun"))
+    return stage, base, clean, rerun, state
+
+
+def test_kill_leaves_no_partial_entry(interrupted):
+    stage, base, _, _, state = interrupted
+    assert [e for e in state["entries"] if e.parent.name == stage] == []
+    assert [s.parent.name for s in state["scratch"]] == [stage]  # the scratch of the killed build, nothing else
+    assert all(entry_problem(e) is None for e in state["entries"])  # upstream entries are complete
+    assert stage not in {p.name for p in state["killed_complete"]}
+
+
+def test_rerun_reuses_upstream_and_recomputes_the_victim(interrupted):
+    stage, base, _, rerun, state = interrupted
+    finished_before = {e.parent.name for e in state["entries"]}
+    assert set(registry()[stage].needs) <= finished_before
+    for up in finished_before:
+        assert any(": cached" in line for line in harness.stage_lines(rerun.stdout, up)), rerun.stdout
+    assert any(": computed" in line for line in harness.stage_lines(rerun.stdout, stage)), rerun.stdout
+    assert "left by an interrupted run" in rerun.stdout
+    assert harness.scratch(base / "cache") == []
+    assert all(entry_problem(e) is None for e in harness.entries(base / "cache"))
+
+
+def test_rerun_equals_uninterrupted_run(interrupted):
+    stage, base, _, _, _ = interrupted
+    for name in [*registry()[stage].needs, stage]:
+        assert same_artifacts(base / "clean" / name, base / "rerun" / name) == [], name
+
+
+def test_corrupt_upstream_table_in_cache_is_recomputed(interrupted):
+    """A damaged upstream Parquet table in the cache: caught by the digest check before the stage that
+    reads it runs; only the upstream entry is rebuilt, the downstream entry stays valid and is reused."""
+    stage, base, _, _, _ = interrupted
+    ups = registry()[stage].needs
+    if not ups:
+        pytest.skip(f"{stage} has no upstream stage")
+    up = ups[0]
+    (entry,) = harness.entries(base / "cache", up)
+    table = next(iter(sorted(entry.glob("*.parquet"))), None)
+    if table is None:
+        pytest.skip(f"{up} writes no Parquet table")
+    data = table.read_bytes()
+    table.write_bytes(data[: len(data) // 3])
+    proc = harness.ok(harness.run(f"stages=[{stage}]", *victim()[1], cache_dir=base / "cache", run_dir=base / "again"))
+    warnings = [line for line in proc.stdout.splitlines() if "WARNING" in line and "discarded" in line]
+    assert len(warnings) == 1 and table.name in warnings[0] and str(entry) in warnings[0], proc.stdout
+    assert any(": computed" in line for line in harness.stage_lines(proc.stdout, up))
+    assert any(": cached" in line for line in harness.stage_lines(proc.stdout, stage))
+    assert same_artifacts(base / "clean" / up, base / "again" / up) == []
+
+
+def test_keyboard_interrupt_is_one_line(tmp_path):
+    """SIGINT (Ctrl-C) mid-stage: exit 130, one line, no partial entry; the next run completes."""
+    stage, overrides = victim()
+    cache = tmp_path / "cache"
+    proc = harness.start(f"stages=[{stage}]", *overrides, cache_dir=cache, run_dir=tmp_path / "run")
+    seen = None
+    while proc.poll() is None:
+        if any((cache / stage).glob(".tmp-*")):
+            seen = seen or time.monotonic()
+            if time.monotonic() - seen > 0.3:
+                os.killpg(proc.pid, signal.SIGINT)
+                break
+        time.sleep(0.005)
+    out, err = proc.communicate(timeout=120)
+    if proc.returncode == 0:
+        pytest.skip(f"{stage} finished before SIGINT arrived")
+    lines = [line for line in err.splitlines() if line.strip()]
+    assert proc.returncode == 130 and lines == ["error: interrupted; completed stages stay cached, rerun to continue"], err
+    assert harness.entries(cache, stage) == [] and harness.scratch(cache) == []

@@ -1,0 +1,84 @@
+"""The fusion stage through the real CLI: metrics contract, artifacts, drop-outs, one-line config and data errors."""
+import pytest
+
+from tests.helpers import metrics, read_mcap, run_pipeline
+
+SHORT = ("stages=[fusion]", "trajectory.duration_s=2", "trajectory.rest_s=0.3", "trajectory.ramp_s=0.8",
+         "sensors.ablation=false")
+FAULTS = ("sensors.dropouts.packet_loss=0.1", "sensors.dropouts.nan_prob=0.05", "sensors.dropouts.outage_start_s=1.0",
+          "sensors.dropouts.outage_s=0.4")
+
+
+@pytest.fixture(scope="module")
+def short_run(tmp_path_factory):
+    base = tmp_path_factory.mktemp("fusion")
+    run_pipeline(*SHORT, *FAULTS, cache_dir=base / "cache", run_dir=base / "run", check=True)
+    return base
+
+
+@pytest.mark.slow
+def test_metrics_contract(short_run):
+    m = metrics(short_run / "run", "fusion")
+    assert m["update_hz"] == 10 and m["feedback"] == "loadcell"
+    assert {"loadcell", "encoder", "complementary", "kalman"} <= set(m["tension_rmse_n"])
+    assert set(m["tracking_rmse_n"]) == {"lower", "upper"}
+    assert set(m["state_rmse"]) == {"surge_m", "sway_m", "heave_m", "roll_deg", "pitch_deg", "yaw_deg"}
+    assert {"hz1_loadcell", "hz10_loadcell", "hz10_fused", "hz1_fused"} <= set(m["runs"])
+    assert m["tension_rmse_n"]["kalman"] < min(m["tension_rmse_n"]["loadcell"], m["tension_rmse_n"]["encoder"])
+    assert set(m["raw_vs_fused_10hz"]["reduction_pct"]) == {"lower", "upper", "all"}
+    assert 0.0 <= m["nis"]["per_cable"]["within_share"] <= 1.0
+
+
+@pytest.mark.slow
+def test_dropouts_counted_not_hidden(short_run):
+    m = metrics(short_run / "run", "fusion")
+    g = m["gaps"]
+    assert g["packets_lost"] >= 4 and g["nan_values"] >= 1 and g["longest_gap_s"] >= 0.4 - 1e-9
+    assert all(r["completed"] for r in m["runs"].values())
+
+
+@pytest.mark.slow
+def test_artifacts(short_run):
+    out = short_run / "run" / "fusion"
+    for name in ("twin.parquet", "runs.csv", "fig_4_13.png", "fig_4_15.png", "fusion_estimators.png",
+                 "fusion_feedback.png", "fusion.mcap"):
+        assert (out / name).exists(), name
+    topics = {topic for topic, _, _ in read_mcap(out / "fusion.mcap")}
+    assert {"/tension", "/platform/pose", "/platform/pose_fk", "/platform/pose_desired", "/loadcell/sample"} <= topics
+
+
+@pytest.mark.parametrize("override,key", [
+    ("sensors.update_hz=0", "sensors.update_hz"),
+    ("sensors.update_hz=3", "sensors.update_hz"),
+    ("sensors.feedback=camera", "sensors.feedback"),
+    ("sensors.loadcell.noise_sigma=[0.01,0.01,0.01,0.01,0.01,0.01,0.01,-0.01]", "sensors.loadcell.noise_sigma[7]"),
+    ("sensors.cable.series_compliance_m_per_n=-1e-4", "sensors.cable.series_compliance_m_per_n"),
+    ("sensors.loadcell.rate_hz=-10", "sensors.loadcell.rate_hz"),
+    ("sensors.dropouts.packet_loss=1.5", "sensors.dropouts.packet_loss"),
+])
+def test_config_errors_name_the_key(tmp_path, override, key):
+    proc = run_pipeline(*SHORT, override, cache_dir=tmp_path / "cache")
+    assert proc.returncode != 0
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"error: {key}:"), proc.stderr[-500:]
+
+
+@pytest.mark.slow
+def test_missing_calibration_for_a_cable(short_run):
+    proc = run_pipeline(*SHORT, "sensors.loadcell.sensor_ids=[1,2,3,4,5,6,7,9]", cache_dir=short_run / "cache",
+                        run_dir=short_run / "bad")
+    assert proc.returncode != 0
+    line = proc.stderr.strip().splitlines()[-1]
+    assert "calibration" in line and "metrics.json" in line and "sensor 9" in line
+
+
+@pytest.mark.slow
+def test_paper_rows_resolve(short_run):
+    from pipeline.artifacts import ROOT
+    from pipeline.report.paper import comparisons, load_paper
+
+    m = metrics(short_run / "run", "fusion")
+    rows = load_paper(ROOT / "data" / "paper" / "fusion.csv")
+    used, skipped = comparisons(rows, m)
+    assert len(used) == 10 and skipped == 10          # the 10 Hz rows apply to this run, the 1 Hz rows do not
+    assert all(c.status != "not computed" for c in used), [c.row.item for c in used if c.status == "not computed"]

@@ -1,0 +1,98 @@
+"""The workspace stage through the real CLI: metrics, artifacts, MCAP scene, and one-line config errors."""
+from __future__ import annotations
+
+import pandas as pd
+import pytest
+import trimesh
+
+from tests.helpers import metrics, read_mcap, run_pipeline
+
+SMALL = ("stages=[workspace]", "workspace.grid_step_m=0.04", "workspace.cases=[[0,0,0],[30,0,2]]",
+         "workspace.fcl_sample=300", "workspace.trends_grid_step_m=0.09")
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    base = tmp_path_factory.mktemp("workspace")
+    run_pipeline(*SMALL, cache_dir=base / "cache", run_dir=base / "run", check=True)
+    return base / "run" / "workspace"
+
+
+def test_metrics(run):
+    m = metrics(run.parent, "workspace")
+    assert m["design"] == "d0" and m["setup"] == "custom" and m["grid_step_m"] == 0.04
+    assert m["poses"] == 11 ** 3
+    assert set(m["cases"]) == {"1", "2"}
+    for case in m["cases"].values():
+        assert {"rpy_deg", "feasible_pct", "static_pct", "wrench_feasible_pct", "cable_cable_pct",
+                "cable_platform_pct"} <= set(case)
+        assert 0 < case["feasible_pct"] <= case["static_pct"] <= 100
+        assert case["wrench_feasible_pct"] <= case["static_pct"]
+        assert case["fcl"]["poses"] == 300
+        checks = {k: v for k, v in case["fcl"].items() if k not in ("poses", "differ")}
+        assert set(checks) == {"cable_cable", "cable_platform", "frame"}
+        assert all(v["fast_only"] == v["fcl_only"] == 0 for v in checks.values())
+        assert case["line_vs_segment"]["segment_only"] == 0
+    assert m["cases"]["2"]["rpy_deg"] == [30.0, 0.0, 2.0]
+    assert m["cases"]["1"]["feasible_pct"] > m["cases"]["2"]["feasible_pct"]
+    assert m["fcl"]["disagreements"] == 0 and m["fcl"]["poses"] == 600
+    assert m["trends"]["total"] == 5 and set(m["trends"]["table"]) == {"d0", "h1", "h2", "w1", "w2", "c1", "c2"}
+    assert m["seconds"] > 0
+
+
+def test_artifacts(run):
+    for name in ("table_3_2.csv", "table_3_2.png", "fig_3_8_case1.png", "fig_3_9_case2.png", "workspace.mcap"):
+        assert (run / name).exists(), name
+    m = metrics(run.parent, "workspace")
+    for k in ("1", "2"):
+        df = pd.read_parquet(run / f"feasible_case{k}.parquet")
+        assert list(df.columns) == ["x", "y", "z"]
+        assert len(df) == round(m["cases"][k]["feasible_pct"] / 100 * m["poses"])
+        assert df["z"].between(0, 0.45).all()
+    table = pd.read_csv(run / "table_3_2.csv")
+    assert table["feasible_pct"].tolist() == [m["cases"][k]["feasible_pct"] for k in ("1", "2")]
+
+
+def test_mcap_scene(run):
+    messages = read_mcap(run / "workspace.mcap")
+    scenes = [msg for topic, schema, msg in messages if schema == "foxglove.SceneUpdate"]
+    assert len(scenes) == 1
+    entities = {e["id"]: e for e in scenes[0]["entities"]}
+    assert set(entities) == {"frame", "cables_home", "platform_home", "feasible_case1"}
+    assert len(entities["cables_home"]["lines"][0]["points"]) == 16
+    m = metrics(run.parent, "workspace")
+    assert len(entities["feasible_case1"]["cubes"]) == round(m["cases"]["1"]["feasible_pct"] / 100 * m["poses"])
+
+
+def _error(tmp_path, *overrides: str) -> str:
+    proc = run_pipeline(*SMALL, *overrides, cache_dir=tmp_path / "cache")
+    assert proc.returncode != 0
+    lines = [line for line in proc.stderr.strip().splitlines() if line.strip()]
+    assert len(lines) == 1, proc.stderr
+    return lines[0]
+
+
+@pytest.mark.parametrize(("override", "key"), [
+    ("workspace.grid_step_m=0", "workspace.grid_step_m"),
+    ("workspace.grid_step_m=0.5", "workspace.grid_step_m"),
+    ("workspace.cases=[[0,0,0],[30,0]]", "workspace.cases.1"),
+    ("workspace.meshes=[{path:data/meshes/no_such_drone.stl}]", "workspace.meshes.0.path"),
+])
+def test_bad_input_is_one_line_naming_the_key(tmp_path, override, key):
+    assert key in _error(tmp_path, override)
+
+
+def test_payload_that_is_not_a_mesh(tmp_path):
+    bogus = tmp_path / "drone.stl"
+    bogus.write_text("not a mesh\n")
+    assert "workspace.meshes.0.path" in _error(tmp_path, f"workspace.meshes=[{{path:{bogus}}}]")
+
+
+@pytest.mark.slow
+def test_payload_mesh_is_used(tmp_path):
+    drone = tmp_path / "drone.stl"
+    trimesh.creation.box(extents=[0.30, 0.30, 0.04]).export(drone)
+    run_pipeline(*SMALL, f"workspace.meshes=[{{path:{drone},offset_m:[0,0,0.0325]}}]",
+                 "workspace.trends_grid_step_m=0", cache_dir=tmp_path / "cache", check=True)
+    m = metrics(tmp_path / "run", "workspace")
+    assert m["cases"]["1"]["mesh_pct"] > 0 and "trends" not in m
