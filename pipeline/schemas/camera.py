@@ -9,8 +9,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
+from pipeline.motion.params import check as check_trajectory
 from pipeline.errors import finite, in_range, non_negative, positive, require
 
 GROUP = "camera"
@@ -159,5 +160,9 @@ def validate(cfg: DictConfig) -> None:
         chord = circle * RING_SPACING
         require(marker * cfg.bow_scale < chord, f"{GROUP}.{key}",
                 f"markers overlap: {key.split('.')[-1]} * bow_scale must be < {chord:.4g} m (the ring spacing)")
-    require(cfg.ship is None or "kind" in cfg.ship, f"{GROUP}.ship",
+    _count(cfg, "output.jpeg_quality", 0)
+    require(cfg.output.jpeg_quality <= 100, f"{GROUP}.output.jpeg_quality",
+            f"must be in [0, 100] (OpenCV's JPEG quality), got {cfg.output.jpeg_quality}")
+    require(isinstance(cfg.ship, DictConfig) and "kind" in cfg.ship, f"{GROUP}.ship",
             "must be a trajectory preset (defaults: /trajectory@ship: perry_ss6_paper)")
+    check_trajectory(OmegaConf.to_container(cfg.ship, resolve=True), f"{GROUP}.ship")  # type: ignore[arg-type]

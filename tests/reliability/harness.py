@@ -218,7 +218,9 @@ def error_line(proc: subprocess.CompletedProcess[str]) -> str:
 # --- cache and run directories ----------------------------------------------------------------------
 def entries(cache_dir: Path, stage: str | None = None) -> list[Path]:
     """Sealed-looking entries ``<cache>/<stage>/<key>/`` (any directory not a scratch one)."""
-    homes = [cache_dir / stage] if stage else [p for p in cache_dir.iterdir() if p.is_dir()] if cache_dir.exists() else []
+    if not cache_dir.exists():
+        return []
+    homes = [cache_dir / stage] if stage else [p for p in cache_dir.iterdir() if p.is_dir()]
     return sorted(p for h in homes if h.is_dir() for p in h.iterdir() if p.is_dir() and not p.name.startswith("."))
 
 
@@ -242,7 +244,8 @@ def stage_lines(stdout: str, stage: str) -> list[str]:
 
 
 def can_chattr(path: Path) -> bool:
-    """Whether ``chattr +i`` works here (root on ext4/xfs/btrfs; not on tmpfs/overlay or without CAP_LINUX_IMMUTABLE)."""
+    """Whether ``chattr +i`` works here (root on ext4/xfs/btrfs; not on tmpfs, overlayfs or without the
+    CAP_LINUX_IMMUTABLE capability)."""
     probe = path / ".chattr-probe"
     probe.write_text("")
     try:

@@ -319,7 +319,7 @@ SENSORS = Meaning(
         Cross(("loadcell.rate_hz", "loop_hz"), lambda g: _divides(g["loadcell"]["rate_hz"], g["loop_hz"])),
         Cross(("fusion.fk_hz", "loop_hz"), lambda g: _divides(g["fusion"]["fk_hz"], g["loop_hz"])),
         Cross(("loop_hz",), lambda g: _divides(10.0, g["loop_hz"])),  # the seed's 1 Hz and 10 Hz tests must run
-        Cross(("sim_dt_s", "loop_hz"), lambda g: _divides(1.0 / g["loop_hz"], 1.0 / g["sim_dt_s"])),
+        Cross(("sim_dt_s", "loop_hz"), lambda g: _divides(g["loop_hz"], 1.0 / g["sim_dt_s"])),  # whole steps per tick
         Cross(("motor.deadband_v", "motor.supply_voltage_v"),
               lambda g: g["motor"]["deadband_v"] < g["motor"]["supply_voltage_v"]),
     ])
@@ -338,13 +338,6 @@ TOP_LEVEL_INVALID = [
 
 # --- known gaps: cases the meaning rejects but the validator accepts or turns into a traceback ---------------
 # (key, override value, option choices, reason). test_known_gap marks each xfail(strict=True) for its owner.
-KNOWN_GAPS = [
-    ("camera.output.jpeg_quality", "500", {}, "camera validator does not check jpeg_quality (OpenCV: 0..100)"),
-    ("camera.output.jpeg_quality", "-1", {}, "camera validator does not check jpeg_quality (OpenCV: 0..100)"),
-    ("camera.ship", "5", {}, "camera validator raises TypeError ('in' on an int) instead of a ConfigError"),
-    ("camera.ship.ship.sea.hs_m", "-1.0", {},
-     "camera.ship (a trajectory preset) is only checked when the camera stage runs, not before any stage"),
-    ("camera.ship.duration_s", "0", {},
-     "camera.ship (a trajectory preset) is only checked when the camera stage runs, not before any stage"),
+KNOWN_GAPS: list[tuple[str, str, dict, str]] = [
 ]
 GAP_KEYS = {k for k, *_ in KNOWN_GAPS if k != "camera.ship"}

@@ -26,6 +26,12 @@ def run_together(tmp_path, *overrides):
     return cache, [out for _, out, _ in results]
 
 
+def statuses(outs):
+    """"computed" / "cached" of the calibration stage in each run's log."""
+    lines = [line for out in outs for line in harness.stage_lines(out, "calibration")]
+    return [line.split("calibration: ")[1].split()[0] for line in lines]
+
+
 def check_store(tmp_path, cache):
     (entry,) = harness.entries(cache, "calibration")  # exactly one result stored
     assert entry_problem(entry) is None
@@ -42,7 +48,7 @@ def check_store(tmp_path, cache):
 
 def test_same_key_computed_once(tmp_path):
     cache, outs = run_together(tmp_path)
-    status = [line.split("calibration: ")[1].split()[0] for out in outs for line in harness.stage_lines(out, "calibration")]
+    status = statuses(outs)
     assert sorted(status) == ["cached"] * (N - 1) + ["computed"], status
     check_store(tmp_path, cache)
 
@@ -51,7 +57,7 @@ def test_same_key_computed_once(tmp_path):
 def test_concurrent_rebuilds_never_expose_a_partial_entry(tmp_path):
     """All four force a rebuild (rerun=[calibration]): each replaces the entry in turn, under the lock."""
     cache, outs = run_together(tmp_path, "rerun=[calibration]")
-    status = [line.split("calibration: ")[1].split()[0] for out in outs for line in harness.stage_lines(out, "calibration")]
+    status = statuses(outs)
     assert status == ["computed"] * N, status
     check_store(tmp_path, cache)
 
@@ -81,5 +87,6 @@ def test_entry_is_copied_under_its_lock(tmp_path, monkeypatch):
 
     monkeypatch.setattr(runner.shutil, "copytree", copy_checking_lock)
     for i in range(2):  # computed, then cached
-        runner.materialise(st, cfg, {}, tmp_path / "cache", key, force=False, copy_to=tmp_path / f"run{i}" / "calibration")
+        runner.materialise(st, cfg, {}, tmp_path / "cache", key, force=False,
+                           copy_to=tmp_path / f"run{i}" / "calibration")
     assert held == [True, True]

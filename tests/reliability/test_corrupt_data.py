@@ -83,7 +83,7 @@ def test_damaged_calibration_csv_is_read_or_named(tmp_path, data):
 
 
 def test_cli_names_the_bad_csv(tmp_path):
-    """Binary garbage as the raw-data CSV (truncated and malformed CSVs: above, and tests/stages/test_calibration.py)."""
+    """Binary garbage as the raw-data CSV (truncated, malformed CSVs: above and tests/stages/test_calibration.py)."""
     bad = tmp_path / "bad.csv"
     bad.write_bytes(bytes(range(256)) * 4)
     proc = harness.run("stages=[calibration]", f"calibration.data={bad}", cache_dir=tmp_path / "cache",

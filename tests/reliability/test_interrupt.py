@@ -163,5 +163,6 @@ def test_keyboard_interrupt_is_one_line(tmp_path):
     if proc.returncode == 0:
         pytest.skip(f"{stage} finished before SIGINT arrived")
     lines = [line for line in err.splitlines() if line.strip()]
-    assert proc.returncode == 130 and lines == ["error: interrupted; completed stages stay cached, rerun to continue"], err
+    assert proc.returncode == 130, err
+    assert lines == ["error: interrupted; completed stages stay cached, rerun to continue"], err
     assert harness.entries(cache, stage) == [] and harness.scratch(cache) == []
