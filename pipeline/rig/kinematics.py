@@ -111,10 +111,11 @@ class _FKSolver:
             r_new, J_new = (np.asarray(v) for v in self.residual_jacobian(x + step, lengths))
             r_new = r_new.ravel()
             if np.all(np.isfinite(r_new)) and r_new @ r_new <= cost:
+                stalled = cost - r_new @ r_new <= 1e-14 * cost  # inconsistent lengths: the least-squares floor
                 x, r, Jr, cost = x + step, r_new, J_new, r_new @ r_new
                 grad = Jr.T @ r
                 mu = max(mu / 10.0, 1e-12)
-                if np.max(np.abs(step)) <= 1e-15:
+                if np.max(np.abs(step)) <= 1e-15 or stalled:
                     break
             else:
                 mu *= 10.0

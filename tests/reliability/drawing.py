@@ -317,9 +317,9 @@ def _meaning_keys(group: str, option: str) -> list[tuple[str, Rule]]:
         if found is None or f"{group}.{leaf.key}" in GAP_KEYS:
             continue
         meaning, inner, r = found
-        if meaning is not MEANINGS.get(group):
-            continue  # a delegated subtree: see KNOWN_GAPS
-        if active(meaning, g, inner) and meaning_invalid(r) is not None:
+        outer = leaf.key[: len(leaf.key) - len(inner)]  # a delegated subtree's prefix, e.g. "ship." in camera
+        sub = get(g, outer.rstrip(".")) if outer else g
+        if active(meaning, sub, inner) and meaning_invalid(r) is not None:
             out.append((leaf.key, r))
     return out
 

@@ -337,7 +337,8 @@ TOP_LEVEL_INVALID = [
 ]
 
 # --- known gaps: cases the meaning rejects but the validator accepts or turns into a traceback ---------------
-# (key, override value, option choices, reason). test_known_gap marks each xfail(strict=True) for its owner.
-KNOWN_GAPS: list[tuple[str, str, dict, str]] = [
-]
-GAP_KEYS = {k for k, *_ in KNOWN_GAPS if k != "camera.ship"}
+# (key, override value, option choices, reason). test_known_gap marks each xfail(strict=True) for its owner, and
+# the fuzz test leaves the key's meaning-level values alone. (Found and since fixed by the camera owner:
+# camera.output.jpeg_quality unchecked, camera.ship=5 a TypeError, camera.ship only checked when the stage ran.)
+KNOWN_GAPS: list[tuple[str, str, dict, str]] = []
+GAP_KEYS = {k for k, *_ in KNOWN_GAPS}
