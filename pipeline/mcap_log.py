@@ -12,6 +12,8 @@ from typing import Any
 import numpy as np
 from mcap.writer import Writer
 
+from pipeline.rig.kinematics import quaternion_xyzw
+
 # --- JSON schemas of the Foxglove message types we use (https://docs.foxglove.dev/docs/visualization/message-schemas)
 _NUM = {"type": "number"}
 _TIME = {"type": "object", "properties": {"sec": {"type": "integer"}, "nsec": {"type": "integer"}}}
@@ -72,23 +74,8 @@ def vec3(x: float, y: float, z: float) -> dict[str, float]:
 
 
 def quat_xyzw(R: np.ndarray) -> dict[str, float]:
-    """Unit quaternion of a rotation matrix (Shepperd's method, w >= 0)."""
-    R = np.asarray(R, dtype=float)
-    tr = np.trace(R)
-    if tr > 0:
-        s = 2.0 * np.sqrt(1.0 + tr)
-        q = [(R[2, 1] - R[1, 2]) / s, (R[0, 2] - R[2, 0]) / s, (R[1, 0] - R[0, 1]) / s, 0.25 * s]
-    else:
-        i = int(np.argmax(np.diag(R)))
-        j, k = (i + 1) % 3, (i + 2) % 3
-        s = 2.0 * np.sqrt(1.0 + R[i, i] - R[j, j] - R[k, k])
-        q = [0.0, 0.0, 0.0, (R[k, j] - R[j, k]) / s]
-        q[i] = 0.25 * s
-        q[j] = (R[j, i] + R[i, j]) / s
-        q[k] = (R[k, i] + R[i, k]) / s
-    if q[3] < 0:
-        q = [-c for c in q]
-    return {"x": float(q[0]), "y": float(q[1]), "z": float(q[2]), "w": float(q[3])}
+    """Foxglove ``Quaternion`` of a rotation matrix (w >= 0)."""
+    return dict(zip("xyzw", map(float, quaternion_xyzw(R))))
 
 
 def pose(p: np.ndarray, R: np.ndarray) -> dict[str, Any]:

@@ -2,7 +2,8 @@
 
 A cache entry ``<cache>/<stage>/<key>/`` holds a stage's artifacts plus ``manifest.json`` with a SHA-256
 digest of every file. The key hashes the stage name, its config subtrees, the top-level seed, its
-upstream keys and the source of the stage module and every project module it imports. Entries are
+upstream keys, the source of the stage module and every project module it imports, and the content of
+every input file its config names (plus its paper table ``data/paper/<stage>.csv``). Entries are
 built in a temporary directory and renamed into place when complete, under a file lock per key.
 """
 from __future__ import annotations
@@ -142,10 +143,34 @@ def code_digest(module: str) -> str:
     return digest.hexdigest()
 
 
+def data_files(st: Stage, config: dict[str, Any]) -> list[Path]:
+    """Input files a stage depends on: every config string naming an existing file, and its paper table."""
+    found: set[Path] = set()
+
+    def walk(node: Any) -> None:
+        if isinstance(node, dict):
+            for value in node.values():
+                walk(value)
+        elif isinstance(node, list):
+            for value in node:
+                walk(value)
+        elif isinstance(node, str) and node and len(node) < 4096:
+            path = Path(node) if Path(node).is_absolute() else ROOT / node
+            if path.is_file():
+                found.add(path.resolve())
+
+    walk(config)
+    paper = ROOT / "data" / "paper" / f"{st.name}.csv"
+    if paper.is_file():
+        found.add(paper)
+    return sorted(found)
+
+
 def cache_key(st: Stage, cfg: DictConfig, upstream: dict[str, str]) -> str:
+    """Hash of the stage's config subtrees, seed, upstream keys, code and input files."""
     config = {group: OmegaConf.to_container(cfg[group], resolve=True) for group in st.reads if group in cfg}
     payload = {"stage": st.name, "seed": cfg.seed, "config": config, "upstream": upstream,
-               "code": code_digest(st.module)}
+               "code": code_digest(st.module), "data": {str(p): _sha256(p) for p in data_files(st, config)}}
     return hashlib.sha256(json.dumps(payload, sort_keys=True, default=str).encode()).hexdigest()[:20]
 
 

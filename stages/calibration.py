@@ -30,11 +30,11 @@ def read_raw(path: Path) -> tuple[np.ndarray, pd.DataFrame]:
         weights = np.array([float(c) for c in df.columns[1:]])
     except ValueError:
         raise DataError(f"{path}: weight column headers must be numbers in grams, got {list(df.columns[1:])}") from None
-    values = df.set_index("sensor").apply(pd.to_numeric, errors="coerce")
-    bad = values.isna().stack()
-    if bad.any():
-        sensor, weight = bad[bad].index[0]
-        raise DataError(f"{path}: sensor {sensor}, {weight} g: missing or non-numeric reading")
+    values = df.set_index("sensor").apply(pd.to_numeric, errors="coerce").astype(float)
+    bad = np.argwhere(~np.isfinite(values.to_numpy()))
+    if bad.size:
+        sensor, weight = values.index[bad[0][0]], values.columns[bad[0][1]]
+        raise DataError(f"{path}: sensor {sensor}, {weight} g: missing, non-numeric or infinite reading")
     if values.index.duplicated().any():
         raise DataError(f"{path}: duplicate sensor ids {sorted(values.index[values.index.duplicated()])}")
     return weights, values.astype(float)

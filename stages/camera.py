@@ -16,6 +16,7 @@ from omegaconf import OmegaConf
 from pipeline.errors import StageError
 from pipeline.mcap_log import pose, stamp
 from pipeline.motion import from_params
+from pipeline.motion.sampling import decimation
 from pipeline.runner import StageContext, stage
 from pipeline.vision.camera import Camera, camera_from_fov
 from pipeline.vision.deck import Deck, deck_from_diameter
@@ -42,7 +43,7 @@ def _case1_rpy(c: dict, n: int) -> np.ndarray:
 def _ship_frames(c: dict) -> tuple[np.ndarray, np.ndarray]:
     """Frame times and (N,3) true deck roll, pitch, yaw of case 2, sampled at case2.frame_rate_hz."""
     traj = from_params(c["ship"], prefix="camera.ship")
-    step = max(1, int(round(1.0 / (c["case2"]["frame_rate_hz"] * float(np.median(np.diff(traj.t)))))))
+    step = decimation(c["case2"]["frame_rate_hz"], float(np.median(np.diff(traj.t))))
     idx = np.arange(0, len(traj.t), step)
     if c["case2"]["max_frames"]:
         idx = idx[: c["case2"]["max_frames"]]

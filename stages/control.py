@@ -19,30 +19,24 @@ import pandas as pd
 from omegaconf import OmegaConf
 
 from pipeline.control import metrics as M
-from pipeline.control.base import ControllerParams
 from pipeline.control.factory import make_controller
+from pipeline.control.params import params_from_dict
 from pipeline.control.plant import Plant, PlatformModel
 from pipeline.control.simulate import Landing, Reference, SimResult, plant_mass, simulate
 from pipeline.errors import StageError
 from pipeline.mcap_log import pose as fox_pose
-from pipeline.mcap_log import stamp, vec3
+from pipeline.mcap_log import stamp
+from pipeline.motion.sampling import decimation
 from pipeline.motion.trajectory import Trajectory
 from pipeline.rig.geometry import Rig, rig_from_dict
 from pipeline.rig.kinematics import rotation_rpy
+from pipeline.rig.scene import entity, rig_primitives
 from pipeline.runner import StageContext, stage
 
 log = logging.getLogger(__name__)
 LOG_RATE_HZ = 20.0
 SHOW = np.array([1e3, 1e3, 1e3, *[np.rad2deg(1.0)] * 3])   # error display units: mm, deg
 LABELS = ["surge (mm)", "sway (mm)", "heave (mm)", "roll (°)", "pitch (°)", "yaw (°)"]
-PARAM_KEYS = tuple(ControllerParams.__dataclass_fields__)
-
-
-def _params(cfg: dict) -> ControllerParams:
-    kw = {k: cfg[k] for k in PARAM_KEYS if k in cfg}
-    if "tracking_weights" in kw:
-        kw["tracking_weights"] = tuple(float(w) for w in kw["tracking_weights"])
-    return ControllerParams(**kw)
 
 
 def _mark(ax, landing: Landing | None, spans: list[list[float]]) -> None:
@@ -107,24 +101,12 @@ def _fig_lyapunov(sim: SimResult, chk: M.ClfCheck, landing: Landing | None, titl
     return fig
 
 
-def _frame_lines(size: float) -> list[dict]:
-    h = size / 2.0
-    corners = np.array([[sx * h, sy * h, z] for z in (0.0, size) for sx, sy in ((1, 1), (-1, 1), (-1, -1), (1, -1))])
-    edges = [(i, (i + 1) % 4) for i in range(4)] + [(4 + i, 4 + (i + 1) % 4) for i in range(4)] + \
-            [(i, i + 4) for i in range(4)]
-    return [vec3(*corners[k]) for e in edges for k in e]
-
-
 def _write_mcap(ctx: StageContext, sim: SimResult, ref: Reference, rig: Rig) -> None:
-    step = max(1, int(round(1.0 / (LOG_RATE_HZ * (sim.t[1] - sim.t[0])))))
+    step = decimation(LOG_RATE_HZ, sim.t[1] - sim.t[0])
     idx = np.arange(0, len(sim.t), step)
     k_of = np.searchsorted(sim.idx, idx, side="right") - 1
     R = rotation_rpy(sim.x[idx, 3:6])
     Rd = rotation_rpy(ref.pose[idx, 3:])
-    frame = _frame_lines(rig.frame_size)
-    ident = fox_pose(np.zeros(3), np.eye(3))
-    grey, green, blue = ({"r": 0.5, "g": 0.8, "b": 0.5, "a": 1.0}, {"r": 0.1, "g": 0.1, "b": 0.1, "a": 1.0},
-                         {"r": 0.2, "g": 0.4, "b": 0.9, "a": 0.9})
     with ctx.mcap() as out:
         for n, (j, k) in enumerate(zip(idx, k_of)):
             t = float(sim.t[j])
@@ -139,18 +121,9 @@ def _write_mcap(ctx: StageContext, sim: SimResult, ref: Reference, rig: Rig) -> 
             out.write("/control/lyapunov", "cdpr.Lyapunov",
                       {"t": t, "V": float(sim.V[k]), "Vdot": float(sim.Vdot[k]),
                        "delta": float(np.nan_to_num(sim.delta[k])), "qp_ok": bool(sim.ok[k])}, t)
-            attach = sim.x[j, :3] + rig.attachments @ R[n].T
-            cables = [vec3(*pt) for i in range(8) for pt in (attach[i], rig.pulleys[i])]
-            out.write("/control/scene", "foxglove.SceneUpdate", {"deletions": [], "entities": [{
-                "timestamp": ts, "frame_id": "world", "id": "rig", "lifetime": {"sec": 0, "nsec": 0},
-                "frame_locked": False, "metadata": [], "arrows": [], "spheres": [], "cylinders": [],
-                "triangles": [], "texts": [], "models": [],
-                "cubes": [{"pose": fox_pose(sim.x[j, :3], R[n]), "size": vec3(rig.width, rig.width, rig.height),
-                           "color": blue}],
-                "lines": [{"type": 2, "pose": ident, "thickness": 0.004, "scale_invariant": False,
-                           "points": frame, "color": grey, "colors": [], "indices": []},
-                          {"type": 2, "pose": ident, "thickness": 0.002, "scale_invariant": False,
-                           "points": cables, "color": green, "colors": [], "indices": []}]}]}, t)
+            shown = rig_primitives(rig, sim.x[j, :3], R[n], frame_thickness=0.004, cable_thickness=0.002)
+            out.write("/control/scene", "foxglove.SceneUpdate", {"deletions": [], "entities": [
+                entity("rig", ts, cubes=[shown["platform"]], lines=[shown["frame"], shown["cables"]])]}, t)
 
 
 @stage("control", reads=("rig", "controller", "landing"), needs=("trajectory",))
@@ -160,7 +133,7 @@ def run(ctx: StageContext) -> dict:
     rig = rig_from_dict(OmegaConf.to_container(ctx.cfg.rig, resolve=True))  # type: ignore[arg-type]
     traj = Trajectory.from_frame(ctx.read_table("trajectory", "trajectory"))
     traj_name = ctx.metrics("trajectory").get("name", "")
-    params = _params(ccfg)  # type: ignore[arg-type]
+    params = params_from_dict(ccfg)
     landing = Landing(float(lcfg["mass_kg"]), float(lcfg["time_s"]), bool(lcfg["announced"])) \
         if lcfg["mass_kg"] > 0 else None
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import logging
 import math
-from dataclasses import fields, replace
+from dataclasses import replace
 from typing import Any, Callable
 
 import matplotlib
@@ -22,12 +22,13 @@ import numpy as np
 import pandas as pd
 from omegaconf import OmegaConf
 
-from pipeline.control.base import ControllerParams
 from pipeline.control.factory import make_controller
+from pipeline.control.params import params_from_dict
 from pipeline.control.plant import Plant, PlatformModel
 from pipeline.errors import ConfigError, DataError, StageError
 from pipeline.mcap_log import pose as fox_pose
 from pipeline.mcap_log import stamp
+from pipeline.motion.sampling import decimation
 from pipeline.motion.trajectory import DOFS, Trajectory
 from pipeline.rig.geometry import Rig, rig_from_dict
 from pipeline.rig.kinematics import cable_lengths, rotation_rpy
@@ -66,12 +67,6 @@ def _loadcells(ctx: StageContext, scfg: dict[str, Any]) -> LoadCellArray:
     return LoadCellArray(np.array(a), np.array(b), noise_grams(lc["noise_sigma"], lc["noise_unit"]))
 
 
-def _controller_params(ccfg: dict[str, Any], **override: Any) -> ControllerParams:
-    kw = {f.name: ccfg[f.name] for f in fields(ControllerParams) if f.name in ccfg}
-    kw = {k: tuple(v) if isinstance(v, list) else v for k, v in kw.items()}
-    return ControllerParams(**{**kw, **override})
-
-
 def _twin_params(scfg: dict[str, Any], rig_cfg: dict[str, Any]) -> TwinParams:
     m, c, lc, pid, fu, d = (scfg[k] for k in ("motor", "cable", "loadcell", "pid", "fusion", "dropouts"))
     motor = GearMotor(stall_torque=m["stall_torque_nm"], no_load_speed=m["no_load_speed_rpm"] * RPM,
@@ -101,13 +96,13 @@ def _desired_source(source: str, ccfg: dict[str, Any], rig: Rig, model: Platform
     stepped on the twin at that rate (sensing/desired.py)."""
     if source == "model":
         profile, _ = model_profile(Plant(model, float(ccfg["plant_dt_s"])),
-                                   make_controller(_controller_params(ccfg), rig, model), t, ref)
+                                   make_controller(params_from_dict(ccfg), rig, model), t, ref)
         if profile.failures:
             log.warning("[fusion] the model run had %d QP failures (tensions held)", profile.failures)
         return lambda update_hz: profile
 
     def feedback(update_hz: float) -> DesiredTensions:
-        controller = make_controller(_controller_params(ccfg, rate_hz=update_hz), rig, model)
+        controller = make_controller(params_from_dict(ccfg, rate_hz=update_hz), rig, model)
         controller.reset()
         return TwinFeedback(controller)
     return feedback
@@ -219,12 +214,11 @@ def _fig_estimators(res: TwinResult, scores: dict[str, dict[str, Any]], cable: i
     ax0.set_ylabel("error (N)")
     ax0.grid(alpha=0.3)
     ax0.legend(fontsize=7)
-    names = ["loadcell", "lowpass", "encoder", "complementary", "kalman_per_cable", "kalman_joint"]
     width = 0.8 / len(scores)
     for k, (run, sc) in enumerate(scores.items()):
-        ax1.bar(np.arange(len(names)) + k * width, [sc["tension_rmse_n"][n] or 0.0 for n in names], width,
+        ax1.bar(np.arange(len(ESTIMATORS)) + k * width, [sc["tension_rmse_n"][n] or 0.0 for n in ESTIMATORS], width,
                 label=run)
-    ax1.set_xticks(np.arange(len(names)) + 0.4 - width / 2, names, rotation=35, fontsize=7, ha="right")
+    ax1.set_xticks(np.arange(len(ESTIMATORS)) + 0.4 - width / 2, ESTIMATORS, rotation=35, fontsize=7, ha="right")
     ax1.set_ylabel("tension RMSE vs true (N)")
     ax1.set_yscale("log")
     ax1.legend(fontsize=6)
@@ -278,7 +272,7 @@ def _table(res: TwinResult) -> pd.DataFrame:
 
 
 def _mcap(ctx: StageContext, res: TwinResult, fused_name: str) -> None:
-    step = max(1, int(round(1.0 / (MCAP_RATE_HZ * float(np.median(np.diff(res.t)))))))
+    step = decimation(MCAP_RATE_HZ, float(np.median(np.diff(res.t))))
     with ctx.mcap() as log_:
         for k in range(0, len(res.t), step):
             t = float(res.t[k])

@@ -14,10 +14,12 @@ from omegaconf import OmegaConf
 
 from pipeline.mcap_log import pose, quat_xyzw, stamp, vec3
 from pipeline.runner import StageContext, stage
+from pipeline.s4.checks import closed_form_gaps, tau_sea_readings, torque_maxima
 from pipeline.s4.geometry import S4Params, arm_angle_for_pipe, params_from_dict
-from pipeline.s4.model import S4Model, build_model, configuration, frame_tree, paper_masses, split_masses
+from pipeline.s4.model import (S4Model, build_model, configuration, frame_tree, paper_masses, pipe_placement,
+                              split_masses)
 from pipeline.s4.motors import MotorCheck
-from pipeline.s4.pinocchio_statics import Sweep, relative_gap, sweep
+from pipeline.s4.pinocchio_statics import Sweep, sweep
 from pipeline.s4.sea import (SeaRig, expected_reading, measured_torque, nrmse, published_line,
                              saturation_deflection, sea_torque)
 from pipeline.s4.spring import TorsionSpring, readings, solve_for, spring_rate
@@ -30,27 +32,6 @@ def _grid_deg(top: float, step: float) -> np.ndarray:
 
 def _mnm(x: np.ndarray | float) -> Any:
     return np.asarray(x) * 1e3
-
-
-def _maxima(p: S4Params, theta: np.ndarray, phi: np.ndarray) -> dict[str, float]:
-    st, rl = pitch_statics(p, theta), roll_statics(p, phi)
-    return {"mass_kg": p.mass, "tau_drive_max_mNm": float(_mnm(st.tau_drive.max())),
-            "tau_sea_max_mNm": float(_mnm(st.tau_sea.max())), "tau_control_max_mNm": float(_mnm(rl.tau_control.max())),
-            "theta_at_tau_sea_max_deg": float(np.degrees(theta[np.argmax(st.tau_sea)])),
-            "phi_at_tau_control_max_deg": float(np.degrees(phi[np.argmax(rl.tau_control)]))}
-
-
-def _sea_readings(p: S4Params, p_paper: S4Params, theta: np.ndarray) -> list[dict[str, Any]]:
-    """τ_s max under the readings of (6.5) a reader might use, at both masses."""
-    out = []
-    for q in (p, p_paper):
-        for name, c5_radius, params in (
-                ("(6.5) as printed, c5 with r_c as in (6.4)", None, q),
-                ("c5 = l/2 + r_d cos β (unsubscripted r read as r_d)", q.drive_radius, q),
-                ("(6.5) with d2, d3 from the other dimensions", None, q.with_geometric_levers())):
-            out.append({"reading": name, "mass_kg": q.mass,
-                        "tau_sea_max_mNm": float(_mnm(pitch_statics(params, theta, c5_radius).tau_sea.max()))})
-    return out
 
 
 def _spring(s4: dict[str, Any]) -> tuple[dict[str, Any], pd.DataFrame]:
@@ -112,20 +93,6 @@ def _sea(s4: dict[str, Any], spring: dict[str, Any]) -> tuple[dict[str, Any], pd
 
 def _pin_sweeps(m: S4Model, theta: np.ndarray, phi: np.ndarray, diameter: float) -> tuple[Sweep, Sweep]:
     return sweep(m, theta, np.zeros_like(theta), diameter), sweep(m, np.zeros_like(phi), phi, diameter)
-
-
-def _comparison(p: S4Params, pitch: Sweep, roll: Sweep) -> dict[str, float]:
-    """Pinocchio (paper masses) against the closed forms, per quantity: max gap / max |closed form|."""
-    st, rl = pitch_statics(p, pitch.theta), roll_statics(p, roll.phi)
-    down, up = half_statics(p, pitch.theta, -1), half_statics(p, pitch.theta, 1)
-    return {
-        "tau_drive": max(relative_gap(pitch.tau_drive[:, k], st.tau_drive) for k in (0, 1)),
-        "tau_control": max(relative_gap(roll.tau_control[:, k], rl.tau_control) for k in (0, 1)),
-        "r1": relative_gap(pitch.r_drive[:, 0], st.r1), "r3": relative_gap(pitch.r_control[:, 0], st.r3),
-        "r2_uphill": relative_gap(pitch.r_drive[:, 1], up.r_drive),
-        "r4_uphill": relative_gap(pitch.r_control[:, 1], up.r_control),
-        "tau_sea_downhill": relative_gap(pitch.tau_sea[:, 0], down.tau_sea),
-        "tau_sea_uphill": relative_gap(pitch.tau_sea[:, 1], up.tau_sea)}
 
 
 def _pitch_table(p: S4Params, p_paper: S4Params, theta: np.ndarray, pin_pt: Sweep, pin_dist: Sweep) -> pd.DataFrame:
@@ -246,8 +213,7 @@ def _write_mcap(ctx: StageContext, m: S4Model, s4: dict[str, Any]) -> int:
             q = configuration(m, th, ph, diameter)
             ts = stamp(t)
             tfs = [{"timestamp": ts, "parent_frame_id": "world", "child_frame_id": "pipe", "translation": vec3(0, 0, 0),
-                    "rotation": quat_xyzw(np.array([[math.cos(th), 0, -math.sin(th)], [0, 1, 0],
-                                                    [math.sin(th), 0, math.cos(th)]]))}]
+                    "rotation": quat_xyzw(pipe_placement(th).rotation)}]
             tfs += [{"timestamp": ts, "parent_frame_id": parent, "child_frame_id": child,
                      "translation": vec3(*M.translation), "rotation": quat_xyzw(M.rotation)}
                     for parent, child, M in frame_tree(m, q)]
@@ -293,14 +259,14 @@ def run(ctx: StageContext) -> dict:
     theta = np.radians(_grid_deg(s4["sweep"]["theta_max_deg"], s4["sweep"]["step_deg"]))
     phi = np.radians(_grid_deg(s4["sweep"]["phi_max_deg"], s4["sweep"]["step_deg"]))
 
-    main, paper_check = _maxima(p, theta, phi), _maxima(p_paper, theta, phi)
+    main, paper_check = torque_maxima(p, theta, phi), torque_maxima(p_paper, theta, phi)
     point = build_model(p, paper_masses(p.mass))
     d = s4["distribution"]
     dist = build_model(p, split_masses(p.mass, d["arm_frac"], d["drive_frac"], d["control_frac"],
                                        d["body_width_m"], d["body_height_m"]))
     pin_pitch, pin_roll = _pin_sweeps(point, theta, phi, diameter)
     dist_pitch, dist_roll = _pin_sweeps(dist, theta, phi, diameter)
-    gaps = _comparison(p, pin_pitch, pin_roll)
+    gaps = closed_form_gaps(p, pin_pitch, pin_roll)
 
     pitch = _pitch_table(p, p_paper, theta, pin_pitch, dist_pitch)
     roll = _roll_table(p, p_paper, phi, pin_roll, dist_roll)
@@ -312,7 +278,8 @@ def run(ctx: StageContext) -> dict:
     ctx.csv("sea", sea_table)
 
     geometric = p.with_geometric_levers()
-    identity = pitch_statics(geometric, theta).tau_sea - 2 * geometric.c2 * pitch_statics(geometric, theta).traction
+    geometric_pitch = pitch_statics(geometric, theta)
+    identity = geometric_pitch.tau_sea - 2 * geometric.c2 * geometric_pitch.traction
     sea_arm_max = float(np.max(np.abs(pitch[["tau_sea_arm_downhill_mNm", "tau_sea_arm_uphill_mNm"]].to_numpy())))
     dist_sea_max = float(np.max(np.abs(pitch[["dist_tau_sea_1_mNm", "dist_tau_sea_2_mNm"]].to_numpy())))
     m_rated = s4["motors"]
@@ -350,7 +317,7 @@ def run(ctx: StageContext) -> dict:
         "phi_at_tau_control_max_deg": main["phi_at_tau_control_max_deg"],
         "tau_control_at_phi_max_mNm": float(roll.tau_c_mNm.iloc[-1]),
         "paper_mass_check": paper_check,
-        "tau_sea_readings": _sea_readings(p, p_paper, theta),
+        "tau_sea_readings": tau_sea_readings(p, p_paper, theta),
         "reactions": {"r1_min_N": float(pitch.R1_N.min()), "r3_min_N": float(pitch.R3_N.min()),
                       "r1_sign_change_deg": float(math.degrees(math.atan2(p.c5, p.d2))),
                       "r1_equals_r3_at_90deg": bool(abs(pitch.R1_N.iloc[-1] - pitch.R3_N.iloc[-1]) < 1e-9)},

@@ -7,7 +7,6 @@ of Table 4.2) and the share of poses the workspace checks (pipeline.rig.workspac
 """
 from __future__ import annotations
 
-import csv
 import logging
 
 import matplotlib
@@ -23,7 +22,9 @@ from pipeline.mcap_log import pose as fox_pose
 from pipeline.mcap_log import stamp
 from pipeline.motion import DOFS, generate
 from pipeline.motion.params import RANGE_KEYS
+from pipeline.motion.sampling import decimation
 from pipeline.motion.trajectory import Trajectory, intervals
+from pipeline.report.paper import applies, load_paper
 from pipeline.rig.geometry import rig_from_dict
 from pipeline.rig.kinematics import rotation_rpy
 from pipeline.rig.workspace import check_poses
@@ -31,7 +32,7 @@ from pipeline.runner import StageContext, stage
 
 log = logging.getLogger(__name__)
 PAPER = ROOT / "data" / "paper" / "trajectory.csv"
-LOG_RATE_HZ = 100.0  # MCAP and workspace checks: every step-th sample, step = round(1 / (rate · dt))
+LOG_RATE_HZ = 100.0  # MCAP and workspace checks: every decimation(rate, dt)-th sample
 MAX_INTERVALS = 50   # infeasible time ranges listed in metrics.json (all are counted)
 UNITS = np.array([1.0, 1.0, 1.0, *[np.rad2deg(1.0)] * 3])  # SI → m, m, m, deg, deg, deg
 
@@ -52,11 +53,9 @@ def _check_finite(traj: Trajectory) -> None:
 def _paper_ranges(metrics: dict) -> dict[str, float]:
     """The paper's peak-to-peak values (first data/paper/trajectory.csv row range.* per DOF) for this run."""
     out: dict[str, float] = {}
-    with PAPER.open() as f:
-        for row in csv.DictReader(f):
-            pairs = [p.split("=", 1) for p in (row.get("match") or "").split(";") if p]
-            if row["metric"].startswith("range.") and all(str(metrics.get(k)) == v for k, v in pairs):
-                out.setdefault(row["metric"].removeprefix("range."), float(row["paper"]))
+    for row in load_paper(PAPER):
+        if row.metric.startswith("range.") and applies(row, metrics):
+            out.setdefault(row.metric.removeprefix("range."), row.paper)
     return out
 
 
@@ -120,7 +119,7 @@ def run(ctx: StageContext) -> dict:
         ctx.table("components", gen.components.to_frame())
 
     rig = rig_from_dict(OmegaConf.to_container(ctx.cfg.rig, resolve=True))  # type: ignore[arg-type]
-    step = max(1, int(round(1.0 / (LOG_RATE_HZ * params["dt_s"]))))
+    step = decimation(LOG_RATE_HZ, params["dt_s"])
     idx = np.arange(0, traj.t.size, step)
     checks = check_poses(rig, rig.home + traj.pose[idx, :3], rotation_rpy(traj.pose[idx, 3:]))
     feasible = checks["feasible"]

@@ -12,17 +12,18 @@ from omegaconf import OmegaConf
 
 from pipeline.artifacts import ROOT
 from pipeline.errors import ConfigError
-from pipeline.mcap_log import pose, stamp, vec3
+from pipeline.mcap_log import stamp
 from pipeline.rig import rig_from_dict
 from pipeline.rig.collision import CollisionScene, Obstacle, frame_members, load_mesh
 from pipeline.rig.geometry import Rig
+from pipeline.rig.scene import cube, entity, rig_primitives
 from pipeline.rig.trends import TABLE_3_2, VARIANTS, check_trends, variant
 from pipeline.rig.workspace import CaseMap, grid_positions, map_cases
 from pipeline.runner import StageContext, stage
+from pipeline.schemas.workspace import TABLE_3_1
 
 log = logging.getLogger(__name__)
 FIGURES = {1: "3.8", 2: "3.9", 6: "3.10"}   # case -> seed figure it mirrors
-REASONS = ("static", "cable_cable", "cable_platform", "frame", "mesh")
 
 
 def _pct(mask: np.ndarray) -> float:
@@ -131,8 +132,8 @@ def _fcl_summary(maps: list[CaseMap]) -> dict[str, Any]:
 
 
 def _paper_column(design: str, cases: list[list[float]]) -> list[float] | None:
-    table_3_1 = [[0, 0, 0], [0, 0, 2], [0, 5, 0], [0, 5, 2], [30, 0, 0], [30, 0, 2], [30, 5, 0], [30, 5, 2]]
-    return TABLE_3_2.get(design) if [list(c) for c in cases] == table_3_1 else None
+    """The seed's Table 3.2 column of ``design`` when ``cases`` are the rotations of Table 3.1, else None."""
+    return TABLE_3_2.get(design) if [list(c) for c in cases] == TABLE_3_1 else None
 
 
 def _write_tables(ctx: StageContext, positions: np.ndarray, maps: list[CaseMap], design: str,
@@ -158,35 +159,18 @@ def _write_mcap(ctx: StageContext, rig: Rig, positions: np.ndarray, case1: CaseM
                 frame_section: float | None, step: float) -> None:
     """SceneUpdate: frame edges, cables and platform at the home pose, feasible points of case 1 as cubes."""
     I3 = np.eye(3)
-    origin = pose(np.zeros(3), I3)
-    L = rig.frame_size
-    corners = np.array([[sx * L / 2, sy * L / 2, z] for z in (0.0, L) for sx, sy in ((1, 1), (-1, 1), (-1, -1), (1, -1))])
-    edges = [(i, (i + 1) % 4) for i in range(4)] + [(4 + i, 4 + (i + 1) % 4) for i in range(4)] + [(i, i + 4) for i in range(4)]
-    frame_pts = [vec3(*corners[e]) for pair in edges for e in pair]
-    attach = rig.home + rig.attachments
-    cable_pts = [vec3(*q) for k in range(8) for q in (attach[k], rig.pulleys[k])]
+    ts = stamp(0.0)
+    rig_at_home = rig_primitives(rig, rig.home, I3, frame_thickness=frame_section or 0.005,
+                                 cable_thickness=rig.cable_diameter)
     feasible = positions[case1.verdicts["feasible"]]
     keep = np.random.default_rng(0).permutation(len(feasible))[:cfg["mcap_points_max"]]
-    cube = {"x": step / 2, "y": step / 2, "z": step / 2}
+    size = np.full(3, step / 2)
     green = {"r": 0.1, "g": 0.7, "b": 0.2, "a": 0.35}
-
-    def entity(name: str, **shapes: Any) -> dict[str, Any]:
-        base = {"timestamp": stamp(0.0), "frame_id": "world", "id": name, "lifetime": {"sec": 0, "nsec": 0},
-                "frame_locked": False, "metadata": [], "arrows": [], "cubes": [], "spheres": [], "cylinders": [],
-                "lines": [], "triangles": [], "texts": [], "models": []}
-        base.update(shapes)
-        return base
-
-    def lines(points: list[dict[str, float]], thickness: float, color: dict[str, float]) -> dict[str, Any]:
-        return {"type": 2, "pose": origin, "thickness": thickness, "scale_invariant": False, "points": points,
-                "color": color, "colors": [], "indices": []}
-
     entities = [
-        entity("frame", lines=[lines(frame_pts, frame_section or 0.005, {"r": 0.2, "g": 0.8, "b": 0.2, "a": 1.0})]),
-        entity("cables_home", lines=[lines(cable_pts, rig.cable_diameter, {"r": 0.0, "g": 0.0, "b": 0.0, "a": 1.0})]),
-        entity("platform_home", cubes=[{"pose": pose(rig.home, I3), "size": vec3(rig.width, rig.width, rig.height),
-                                        "color": {"r": 0.2, "g": 0.3, "b": 0.9, "a": 0.9}}]),
-        entity("feasible_case1", cubes=[{"pose": pose(q, I3), "size": cube, "color": green} for q in feasible[keep]],
+        entity("frame", ts, lines=[rig_at_home["frame"]]),
+        entity("cables_home", ts, lines=[rig_at_home["cables"]]),
+        entity("platform_home", ts, cubes=[rig_at_home["platform"]]),
+        entity("feasible_case1", ts, cubes=[cube(q, I3, size, green) for q in feasible[keep]],
                metadata=[{"key": "rpy_deg", "value": str(list(case1.rpy_deg))},
                          {"key": "shown", "value": f"{len(keep)} of {len(feasible)}"}]),
     ]

@@ -23,6 +23,21 @@ def run_pipeline(*overrides: str, cache_dir: Path, run_dir: Path | None = None, 
     return proc
 
 
+def run_once(tmp_path_factory: Any, stage: str, *overrides: str) -> Path:
+    """Run the CLI once in a fresh temporary directory (cache and run dir inside); the run's ``stage`` output."""
+    base = tmp_path_factory.mktemp(stage)
+    run_pipeline(*overrides, cache_dir=base / "cache", run_dir=base / "run", check=True)
+    return base / "run" / stage
+
+
+def one_error_line(proc: subprocess.CompletedProcess[str]) -> str:
+    """The one non-blank stderr line of a failed run, which must not be a traceback."""
+    assert proc.returncode != 0, proc.stdout[-2000:]
+    lines = [line for line in proc.stderr.splitlines() if line.strip()]
+    assert len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr[-3000:]
+    return lines[0]
+
+
 def metrics(run_dir: Path, stage: str) -> dict[str, Any]:
     return json.loads((run_dir / stage / "metrics.json").read_text())
 

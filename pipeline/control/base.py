@@ -11,9 +11,12 @@ import logging
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
 
+import casadi as ca
 import numpy as np
 
 from pipeline.control.plant import PlatformModel
+from pipeline.control.qp import DenseQP
+from pipeline.rig.kinematics import wrap_angle
 from pipeline.rig.statics import gravity_wrench, min_std_tensions
 
 log = logging.getLogger(__name__)
@@ -56,7 +59,7 @@ class StepInfo:
 
 def angle_error(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """a − b wrapped to (−π, π]."""
-    return np.pi - np.mod(np.pi - (np.asarray(a) - np.asarray(b)), 2.0 * np.pi)
+    return wrap_angle(np.asarray(a) - np.asarray(b))
 
 
 def pose_error(q: np.ndarray, q_d: np.ndarray) -> np.ndarray:
@@ -66,14 +69,22 @@ def pose_error(q: np.ndarray, q_d: np.ndarray) -> np.ndarray:
     return e
 
 
+def pose_error_sx(q: ca.SX, q_d: ca.SX) -> ca.SX:
+    """CasADi q − q_d (6,) with the angle part wrapped as atan2(sin e, cos e) ∈ (−π, π]."""
+    e = q - q_d
+    return ca.vertcat(e[:3], ca.atan2(ca.sin(e[3:]), ca.cos(e[3:])))
+
+
 class TensionController(ABC):
     """Base class: ``step(t, x, ref) -> τ`` with hold-last-feasible on QP failure.
 
-    Subclasses implement ``_solve(t, x, ref) -> (τ, StepInfo)`` and ``lyapunov``; ``clf_rate`` is the λ of
-    the condition V̇ + λ V ≤ δ the controller imposes.
+    Subclasses implement ``_solve(t, x, ref) -> (τ, StepInfo)`` and, if their V is not |e|², ``lyapunov``;
+    ``clf_rate`` is the λ of the condition V̇ + λ V ≤ δ the controller imposes; ``qp`` is their DenseQP
+    (warm start forgotten on :meth:`reset`).
     """
 
     clf_rate: float = 0.0
+    qp: DenseQP | None = None
 
     def __init__(self, model: PlatformModel, params: ControllerParams, model_mass: float | None = None) -> None:
         self.model, self.params = model, params
@@ -93,6 +104,14 @@ class TensionController(ABC):
         self.failures = 0
         self._hold = None
         self.model_mass = self.nominal_mass
+        if self.qp is not None:
+            self.qp.reset()
+
+    def _tension_box(self, n_free: int = 0) -> tuple[np.ndarray, np.ndarray]:
+        """Variable bounds (lbz, ubz): τ_min ≤ τ ≤ τ_max on the 8 tensions, then ``n_free`` unbounded (δ)."""
+        lbz = np.r_[np.full(8, self.lo), np.full(n_free, -np.inf)]
+        ubz = np.r_[np.full(8, self.hi), np.full(n_free, np.inf)]
+        return lbz, ubz
 
     def set_model_mass(self, mass: float) -> None:
         """Tell the controller's model the platform mass (e.g. a drone landing that is announced)."""
@@ -122,6 +141,9 @@ class TensionController(ABC):
     def _solve(self, t: float, x: np.ndarray, ref: np.ndarray) -> tuple[np.ndarray, StepInfo]:
         """One QP: tensions and the step record (``ok`` False on failure)."""
 
-    @abstractmethod
     def lyapunov(self, e: np.ndarray, e_dot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """V and its true time derivative from errors e = x − x_d (N,12) and ė = ẋ − ẋ_d (N,12)."""
+        """V and its true time derivative from errors e = x − x_d (N,12) and ė = ẋ − ẋ_d (N,12).
+
+        Default V = |e|², V̇ = 2 eᵀ ė (the V of eq. (2.7) and of the PD baseline).
+        """
+        return np.einsum("ni,ni->n", e, e), 2.0 * np.einsum("ni,ni->n", e, e_dot)

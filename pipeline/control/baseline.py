@@ -13,7 +13,7 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from pipeline.control.base import ControllerParams, StepInfo, TensionController
+from pipeline.control.base import ControllerParams, StepInfo, TensionController, pose_error_sx
 from pipeline.control.plant import PlatformModel
 from pipeline.control.qp import DenseQP
 
@@ -28,18 +28,12 @@ class PdTensionDistribution(TensionController):
         self.qp = DenseQP(8, 6, params.solver)
         self.H = 2.0 * np.eye(8)
         self.g = -2.0 * self.tau_mid
-        self.lbz, self.ubz = np.full(8, self.lo), np.full(8, self.hi)
-
-    def reset(self) -> None:
-        super().reset()
-        if hasattr(self, "qp"):
-            self.qp.reset()
+        self.lbz, self.ubz = self._tension_box()
 
     def _build(self, model: PlatformModel, p: ControllerParams) -> ca.Function:
         x, ref, m = ca.SX.sym("x", 12), ca.SX.sym("ref", 18), ca.SX.sym("m")
         q, qd = x[:6], x[6:]
-        e = q - ref[:6]
-        e = ca.vertcat(e[:3], ca.atan2(ca.sin(e[3:]), ca.cos(e[3:])))
+        e = pose_error_sx(q, ref[:6])
         qdd_cmd = ref[12:18] - p.kp * e - p.kd * (qd - ref[6:12])
         w = model.inverse_dynamics(q, qd, qdd_cmd, m)
         V = ca.dot(e, e) + ca.sumsqr(qd - ref[6:12])
@@ -51,6 +45,3 @@ class PdTensionDistribution(TensionController):
         res = self.qp.solve(self.H, self.g, J, w, w, self.lbz, self.ubz)
         tau = res.z if res.ok else self._hold
         return tau, StepInfo(res.ok, float(V.item()), 0.0, 0.0, res.solve_us)
-
-    def lyapunov(self, e: np.ndarray, e_dot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        return np.einsum("ni,ni->n", e, e), 2.0 * np.einsum("ni,ni->n", e, e_dot)

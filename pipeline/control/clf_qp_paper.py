@@ -36,7 +36,7 @@ from pipeline.control.base import ControllerParams, StepInfo, TensionController
 from pipeline.control.plant import PlatformModel
 from pipeline.control.qp import DenseQP
 
-NZ = 9
+NZ = 9  # 8 tensions + δ
 
 
 class ClfQpPaper(TensionController):
@@ -45,19 +45,13 @@ class ClfQpPaper(TensionController):
     def __init__(self, model: PlatformModel, params: ControllerParams, model_mass: float | None = None) -> None:
         super().__init__(model, params, model_mass)
         self.clf_rate = float(params.decay_rate)
-        self._data = self._build(model, params)
+        self._data = self._build(model)
         self.qp = DenseQP(NZ, 7, params.solver)
         self.H = np.diag(np.r_[np.full(8, 2.0), 2.0 * params.penalty])
         self.g = np.r_[-2.0 * self.tau_mid, 0.0]
-        self.lbz = np.r_[np.full(8, self.lo), -np.inf]
-        self.ubz = np.r_[np.full(8, self.hi), np.inf]
+        self.lbz, self.ubz = self._tension_box(1)
 
-    def reset(self) -> None:
-        super().reset()
-        if hasattr(self, "qp"):
-            self.qp.reset()
-
-    def _build(self, model: PlatformModel, p: ControllerParams) -> ca.Function:
+    def _build(self, model: PlatformModel) -> ca.Function:
         x, ref, m = ca.SX.sym("x", 12), ca.SX.sym("ref", 18), ca.SX.sym("m")
         q, qd = x[:6], x[6:]
         a0, B = model.affine(q, qd, m)
@@ -78,6 +72,3 @@ class ClfQpPaper(TensionController):
         tau = res.z[:8] if res.ok else self._hold
         vdot = float(LfV.item()) + float(A[6, :8] @ tau)
         return tau, StepInfo(res.ok, float(V.item()), vdot, float(res.z[8]) if res.ok else float("nan"), res.solve_us)
-
-    def lyapunov(self, e: np.ndarray, e_dot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        return np.einsum("ni,ni->n", e, e), 2.0 * np.einsum("ni,ni->n", e, e_dot)

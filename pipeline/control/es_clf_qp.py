@@ -52,7 +52,7 @@ import casadi as ca
 import numpy as np
 from scipy.linalg import solve_continuous_are
 
-from pipeline.control.base import ControllerParams, StepInfo, TensionController
+from pipeline.control.base import ControllerParams, StepInfo, TensionController, pose_error_sx
 from pipeline.control.plant import PlatformModel
 from pipeline.control.qp import DenseQP
 
@@ -84,16 +84,14 @@ class EsClfQp(TensionController):
             if params.disturbance_observer else 0.0
         self._data = self._build(model, params)
         self.qp = DenseQP(NZ, 1, params.solver)
-        self.lbz = np.r_[np.full(8, self.lo), -np.inf]
-        self.ubz = np.r_[np.full(8, self.hi), np.inf]
+        self.lbz, self.ubz = self._tension_box(1)
         self.reset()
 
     def reset(self) -> None:
+        """Base reset, plus the disturbance estimate d̂ = 0 and no previous step for the observer."""
         super().reset()
         self.dhat = np.zeros(6)
         self._prev: tuple[float, np.ndarray, np.ndarray] | None = None  # (t, q̇, q̈_model(x, τ applied))
-        if hasattr(self, "qp"):
-            self.qp.reset()
 
     def _build(self, model: PlatformModel, p: ControllerParams) -> ca.Function:
         eps, T = p.epsilon, self.period
@@ -109,8 +107,7 @@ class EsClfQp(TensionController):
         d_raw = (x[6:] - qd_prev) / obs[1] - qdd_prev
         dofs = ca.DM([1.0, 1.0, 1.0] + [1.0 if p.observer_rotations else 0.0] * 3)
         dhat = dhat_prev + obs[0] * dofs * (d_raw - dhat_prev)
-        e = x[:6] - ref[:6]
-        e = ca.vertcat(e[:3], ca.atan2(ca.sin(e[3:]), ca.cos(e[3:])))
+        e = pose_error_sx(x[:6], ref[:6])
         ed = x[6:] - ref[6:12]
         eta = ca.vertcat((e + 0.5 * T * ed) / eps, ed)                 # error at the mid-point
         P = ca.DM(self.P)
@@ -150,6 +147,7 @@ class EsClfQp(TensionController):
         return tau, StepInfo(res.ok, float(V.item()), vdot, delta, res.solve_us)
 
     def lyapunov(self, e: np.ndarray, e_dot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """V = η_εᵀ P η_ε and V̇ = 2 η_εᵀ P η̇_ε with η_ε = (e_q/ε, e_q̇) (N,12)."""
         eps = self.params.epsilon
         eta = np.concatenate([e[:, :6] / eps, e[:, 6:]], axis=1)
         eta_dot = np.concatenate([e_dot[:, :6] / eps, e_dot[:, 6:]], axis=1)

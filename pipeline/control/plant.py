@@ -151,15 +151,19 @@ class PlatformModel:
         return np.asarray(self.xdot(x, tau, mass)).ravel()[6:]
 
 
+def rk4_sx(f: ca.Function, x: ca.SX, dt: float, *held: ca.SX) -> ca.SX:
+    """One classical RK4 step of ẋ = f(x, *held) with the inputs held: x + dt/6 (k₁ + 2k₂ + 2k₃ + k₄)."""
+    k1 = f(x, *held)
+    k2 = f(x + 0.5 * dt * k1, *held)
+    k3 = f(x + 0.5 * dt * k2, *held)
+    k4 = f(x + dt * k3, *held)
+    return x + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+
+
 def rk4_step(model: PlatformModel, dt: float) -> ca.Function:
     """One classical RK4 step of length dt with τ and m held: (x, τ, m) -> x⁺."""
     x, tau, m = ca.SX.sym("x", NX), ca.SX.sym("tau", 8), ca.SX.sym("m")
-    f = model.xdot
-    k1 = f(x, tau, m)
-    k2 = f(x + 0.5 * dt * k1, tau, m)
-    k3 = f(x + 0.5 * dt * k2, tau, m)
-    k4 = f(x + dt * k3, tau, m)
-    return ca.Function("rk4", [x, tau, m], [x + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)])
+    return ca.Function("rk4", [x, tau, m], [rk4_sx(model.xdot, x, dt, tau, m)])
 
 
 class Plant:

@@ -30,10 +30,12 @@ class PeriodicDof:
 
     @property
     def offset(self) -> float:
+        """c = (lo + hi)/2."""
         return 0.5 * (self.hi + self.lo)
 
     @property
     def amplitude(self) -> float:
+        """A = (hi − lo)/2."""
         return 0.5 * (self.hi - self.lo)
 
 

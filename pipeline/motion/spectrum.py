@@ -40,6 +40,7 @@ class WaveSpectrum:
 
     @property
     def omega_p(self) -> float:
+        """Modal (peak) frequency ω_p = 2π/T_p (rad/s)."""
         return 2.0 * np.pi / self.tp
 
     def _shape(self, omega: np.ndarray) -> np.ndarray:

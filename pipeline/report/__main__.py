@@ -21,6 +21,7 @@ log = logging.getLogger("pipeline.report")
 
 
 def is_sweep_dir(path: Path) -> bool:
+    """A multirun directory: it holds ``multirun.yaml``, or is no run directory but has run sub-directories."""
     return (path / "multirun.yaml").is_file() or (
         not is_run_dir(path) and any(is_run_dir(p) for p in path.iterdir() if p.is_dir()))
 
@@ -51,6 +52,7 @@ def build(path: Path, reports: Path | None = None, paper_dir: Path = PAPER_DIR, 
 
 
 def main(argv: list[str] | None = None) -> int:
+    """CLI entry point: build the report of the given directory; 0 on success, 2 on a PipelineError."""
     parser = argparse.ArgumentParser(prog="python -m pipeline.report", description=__doc__.splitlines()[0])
     parser.add_argument("directory", type=Path, help="a run directory or a multirun (sweep) directory")
     parser.add_argument("--reports", type=Path, default=None,
@@ -65,7 +67,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         pages = build(args.directory, args.reports, args.paper_dir, args.embed)
     except PipelineError as exc:
-        print(f"error: {exc}", file=sys.stderr)
+        log.error("error: %s", exc)
         return 2
     for page in pages:
         log.info("report: %s", page)

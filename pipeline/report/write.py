@@ -4,11 +4,12 @@ from __future__ import annotations
 import shutil
 from pathlib import Path
 
-from pipeline.artifacts import ROOT
 from pipeline.errors import PipelineError
 from pipeline.report import to_html, to_markdown
 from pipeline.report.doc import Document
 
+ROOT = Path(__file__).resolve().parents[2]
+"""The project root (``report.dir`` and ``data/paper`` are relative to it)."""
 PAPER_DIR = ROOT / "data" / "paper"
 
 

@@ -19,13 +19,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from pipeline.rig.geometry import GRAVITY, Rig
-from pipeline.rig.kinematics import rotation_rpy
-
-
-def _batch(a: np.ndarray, ndim: int) -> np.ndarray:
-    a = np.asarray(a, dtype=float)
-    return a[None] if a.ndim == ndim else a
+from pipeline.rig.geometry import Rig
+from pipeline.rig.kinematics import _batch, rotation_rpy
+from pipeline.rig.statics import gravity_wrench
 
 
 def skew(v: np.ndarray) -> np.ndarray:
@@ -105,12 +101,6 @@ def coriolis_matrix(rig: Rig, rpy: np.ndarray, rpy_dot: np.ndarray,
     return C
 
 
-def gravity_vector(rig: Rig, mass: float | None = None) -> np.ndarray:
-    """G (6,) = [0, 0, m g, 0, 0, 0], the seed's M G term (the CoM is the body origin: no gravity moment)."""
-    m = rig.mass if mass is None else float(mass)
-    return np.array([0.0, 0.0, m * GRAVITY, 0.0, 0.0, 0.0])
-
-
 def inverse_dynamics(rig: Rig, pose: np.ndarray, vel: np.ndarray, acc: np.ndarray, mass: float | None = None,
                      inertia: np.ndarray | None = None) -> np.ndarray:
     """Wrench J tau (N,6) needed for (pose, vel, acc) in [p, rpy] coordinates: M r_dd + C r_d + G."""
@@ -118,7 +108,7 @@ def inverse_dynamics(rig: Rig, pose: np.ndarray, vel: np.ndarray, acc: np.ndarra
     M = mass_matrix(rig, pose[:, 3:], mass, inertia)
     C = coriolis_matrix(rig, pose[:, 3:], vel[:, 3:], inertia)
     return (np.einsum("nij,nj->ni", M, acc) + np.einsum("nij,nj->ni", C, vel)
-            + gravity_vector(rig, mass)[None])
+            + gravity_wrench(rig, mass)[None])
 
 
 def forward_dynamics(rig: Rig, pose: np.ndarray, vel: np.ndarray, wrench: np.ndarray, mass: float | None = None,
@@ -127,5 +117,5 @@ def forward_dynamics(rig: Rig, pose: np.ndarray, vel: np.ndarray, wrench: np.nda
     pose, vel = _batch(pose, 1), _batch(vel, 1)
     M = mass_matrix(rig, pose[:, 3:], mass, inertia)
     C = coriolis_matrix(rig, pose[:, 3:], vel[:, 3:], inertia)
-    rhs = _batch(wrench, 1) - np.einsum("nij,nj->ni", C, vel) - gravity_vector(rig, mass)[None]
+    rhs = _batch(wrench, 1) - np.einsum("nij,nj->ni", C, vel) - gravity_wrench(rig, mass)[None]
     return np.linalg.solve(M, rhs[..., None])[..., 0]

@@ -17,6 +17,11 @@ def _batch(a: np.ndarray, ndim: int) -> np.ndarray:
     return a[None] if a.ndim == ndim else a
 
 
+def wrap_angle(a: np.ndarray) -> np.ndarray:
+    """Angles wrapped to (−π, π]: π − ((π − a) mod 2π)."""
+    return np.pi - np.mod(np.pi - np.asarray(a), 2.0 * np.pi)
+
+
 def rotation_rpy(rpy: np.ndarray) -> np.ndarray:
     """R = Rz(yaw) Ry(pitch) Rx(roll), rpy = [roll, pitch, yaw] (rad); (N,3) or (3,) -> (N,3,3)."""
     rpy = _batch(rpy, 1)
@@ -43,6 +48,22 @@ def rpy_from_rotation(R: np.ndarray) -> np.ndarray:
     pitch = np.arcsin(np.clip(-R[:, 2, 0], -1.0, 1.0))
     yaw = np.arctan2(R[:, 1, 0], R[:, 0, 0])
     return np.column_stack([roll, pitch, yaw])
+
+
+def quaternion_xyzw(R: np.ndarray) -> np.ndarray:
+    """Unit quaternion (x, y, z, w), w >= 0, of one rotation matrix (Shepperd's method)."""
+    R = np.asarray(R, dtype=float)
+    tr = np.trace(R)
+    if tr > 0:
+        s = 2.0 * np.sqrt(1.0 + tr)
+        q = np.array([(R[2, 1] - R[1, 2]) / s, (R[0, 2] - R[2, 0]) / s, (R[1, 0] - R[0, 1]) / s, 0.25 * s])
+    else:
+        i = int(np.argmax(np.diag(R)))
+        j, k = (i + 1) % 3, (i + 2) % 3
+        s = 2.0 * np.sqrt(1.0 + R[i, i] - R[j, j] - R[k, k])
+        q = np.zeros(4)
+        q[i], q[j], q[k], q[3] = 0.25 * s, (R[j, i] + R[i, j]) / s, (R[k, i] + R[i, k]) / s, (R[k, j] - R[j, k]) / s
+    return -q if q[3] < 0 else q
 
 
 def attachments_world(rig: Rig, R: np.ndarray) -> np.ndarray:

@@ -37,7 +37,8 @@ def null_space(J: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def gravity_wrench(rig: Rig, mass: float | None = None) -> np.ndarray:
-    """Wrench the cables must supply at rest, [0, 0, m g, 0, 0, 0] (the seed's M G of eq. (1.4)).
+    """Wrench the cables must supply at rest, G = [0, 0, m g, 0, 0, 0] (the seed's M G of eq. (1.4); the CoM is
+    the body origin, so gravity has no moment).
 
     ``mass`` overrides the platform mass (e.g. platform plus a landed drone).
     """

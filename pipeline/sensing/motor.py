@@ -58,11 +58,6 @@ class GearMotor:
         return self.stall_torque / self.no_load_speed
 
     @property
-    def torque_constant(self) -> float:
-        """Output torque per ampere, T_s / I_s (N·m/A)."""
-        return self.stall_torque / self.stall_current
-
-    @property
     def time_constant(self) -> float:
         """Mechanical time constant J ω₀ / T_s (s)."""
         return self.inertia / self.damping

@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from pipeline.control.plant import PlatformModel, rotation_sx
+from pipeline.control.plant import PlatformModel, rk4_sx, rotation_sx
 from pipeline.rig.geometry import Rig
 from pipeline.rig.kinematics import cable_lengths, rotation_rpy
 from pipeline.sensing import cable
@@ -43,6 +43,7 @@ from pipeline.sensing.pid import Pid, PidGains, simc_pi
 log = logging.getLogger(__name__)
 
 FEEDBACKS = ("loadcell", "fused")
+PID_MODES = ("simc", "fixed")
 FILTERS = ("per_cable", "joint")
 FEEDFORWARDS = ("kinematic", "none")
 NZ = 28
@@ -52,6 +53,8 @@ ESTIMATORS = ("loadcell", "lowpass", "encoder", "complementary", "kalman_per_cab
 
 @dataclass(frozen=True)
 class CableModel:
+    """Elastic cable of cable.py: k = 1 / (L_u / (E A) + series_compliance), A = π d²/4, viscous damping c."""
+
     youngs_modulus: float       # Pa
     diameter: float             # m
     series_compliance: float    # m/N (pulley mount + inline load cell)
@@ -60,6 +63,8 @@ class CableModel:
 
 @dataclass(frozen=True)
 class Dropouts:
+    """Radio and encoder faults of the twin (probabilities per packet, value or tick; one outage window)."""
+
     packet_loss: float = 0.0    # probability a load-cell packet never arrives
     nan_prob: float = 0.0       # probability one value of an arriving packet is NaN
     encoder_loss: float = 0.0   # probability the encoder read of a tick fails
@@ -69,6 +74,8 @@ class Dropouts:
 
 @dataclass(frozen=True)
 class FusionTuning:
+    """Noise model of the tension estimators (kalman.py, complementary.py) and which filter is ``fused``."""
+
     process_voltage_v: float        # command change the motor model turns into σ_a (kalman.motor_accel_std)
     offset_walk: float              # N/√s
     encoder_model_std: float        # N, unmodelled encoder-tension error added to the quantisation
@@ -92,6 +99,8 @@ class PidTuning:
 
 @dataclass(frozen=True)
 class TwinParams:
+    """Everything of one twin run except the rig and the reference: motor, cable, PID, fusion, rates (Hz), dt (s)."""
+
     motor: GearMotor
     cable: CableModel
     pid: PidTuning
@@ -114,8 +123,8 @@ class TwinParams:
             raise ValueError(f"TwinParams.feedback: one of {FEEDBACKS}, got {self.feedback!r}")
         if self.feedforward not in FEEDFORWARDS:
             raise ValueError(f"TwinParams.feedforward: one of {FEEDFORWARDS}, got {self.feedforward!r}")
-        if self.pid.mode not in ("simc", "fixed"):
-            raise ValueError(f"TwinParams.pid.mode: one of ('simc', 'fixed'), got {self.pid.mode!r}")
+        if self.pid.mode not in PID_MODES:
+            raise ValueError(f"TwinParams.pid.mode: one of {PID_MODES}, got {self.pid.mode!r}")
         if self.fusion.mode not in FILTERS:
             raise ValueError(f"TwinParams.fusion.mode: one of {FILTERS}, got {self.fusion.mode!r}")
         for name in ("sim_dt", "loop_hz", "sensor_hz", "update_hz", "lowpass_hz", "fk_hz"):
@@ -131,10 +140,12 @@ class TwinParams:
 
     @property
     def tick(self) -> float:
+        """Control period 1/loop_hz (s)."""
         return 1.0 / self.loop_hz
 
     @property
     def latency_ticks(self) -> int:
+        """Radio latency in whole control ticks, round(latency_s · loop_hz)."""
         return int(round(self.latency_s * self.loop_hz))
 
     def loop_delay(self) -> float:
@@ -198,11 +209,7 @@ class TwinDynamics:
         a0, B = model.affine(z[:6], z[6:12], m)
         zdot = ca.vertcat(z[6:12], a0 + B @ tau, z[20:28], motor.accel(V, z[20:28], tau))
         f = ca.Function("twin_f", [z, V, Lu0, m], [zdot])
-        k1 = f(z, V, Lu0, m)
-        k2 = f(z + 0.5 * dt * k1, V, Lu0, m)
-        k3 = f(z + 0.5 * dt * k2, V, Lu0, m)
-        k4 = f(z + dt * k3, V, Lu0, m)
-        rk4 = ca.Function("twin_rk4", [z, V, Lu0, m], [z + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)])
+        rk4 = ca.Function("twin_rk4", [z, V, Lu0, m], [rk4_sx(f, z, dt, V, Lu0, m)])
         self.n_sub = n_sub
         self._acc = rk4.mapaccum("twin_acc", n_sub)
         self._tau = ca.Function("twin_tension", [z, Lu0], [tau])
@@ -218,12 +225,14 @@ class TwinDynamics:
         return cable.tension(L - Lu, Ldot + motor.roller_radius * z[20:28], k, cab.damping, fmax=ca.fmax)
 
     def advance(self, z: np.ndarray, volts: np.ndarray, Lu0: np.ndarray, mass: float) -> np.ndarray:
+        """State after one tick: ``n_sub`` RK4 steps of ż = f(z, V, L_u0, m) with the voltages held."""
         n = self.n_sub
         out = self._acc(z, np.repeat(volts.reshape(8, 1), n, axis=1), np.repeat(Lu0.reshape(8, 1), n, axis=1),
                         np.full((1, n), mass))
         return np.asarray(out[:, -1]).ravel()
 
     def tension(self, z: np.ndarray, Lu0: np.ndarray) -> np.ndarray:
+        """Cable tensions τ (8,) of state z: max(0, k (L − L_u) + c (L̇ − L̇_u))."""
         return np.asarray(self._tau(z, Lu0)).ravel()
 
 

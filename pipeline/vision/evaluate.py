@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from pipeline.rig.kinematics import wrap_angle
 from pipeline.vision.camera import Camera, project
 from pipeline.vision.deck import Deck
 from pipeline.vision.detect import detect, identify
@@ -16,7 +17,7 @@ from pipeline.vision.invalid import InvalidFrame
 from pipeline.vision.methods import METHODS
 from pipeline.vision.refine import centroid_bias, refine_detections
 from pipeline.vision.render import Look, render
-from pipeline.vision.rotation import rpy_from_matrix, tilt, wrap
+from pipeline.vision.rotation import rpy_from_matrix, tilt
 from pipeline.vision.scene import View, marker_world
 
 
@@ -146,7 +147,7 @@ def rmse_deg(est: np.ndarray, true: np.ndarray, rows: np.ndarray | None = None) 
         ok &= rows
     if not ok.any():
         return None
-    err = np.degrees(wrap(est[ok] - true[ok]))
+    err = np.degrees(wrap_angle(est[ok] - true[ok]))
     return dict(zip(("roll", "pitch", "yaw"), np.sqrt(np.mean(err ** 2, axis=0)).tolist()))
 
 

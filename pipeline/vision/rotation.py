@@ -1,20 +1,27 @@
-"""Roll-pitch-yaw rotations, R = Rz(yaw) Ry(pitch) Rx(roll) (the project's pose convention)."""
+"""Scalar roll-pitch-yaw rotations of the deck, R = Rz(yaw) Ry(pitch) Rx(roll) (the project's pose convention).
+
+:func:`pipeline.rig.kinematics.rotation_rpy` is the vectorised closed form of the same matrix; the two agree
+to rounding (1 ulp), and the camera stage's numbers are computed with these.
+"""
 from __future__ import annotations
 
 import numpy as np
 
 
 def rot_x(a: float) -> np.ndarray:
+    """Rx(a) = [[1, 0, 0], [0, c, −s], [0, s, c]]."""
     c, s = np.cos(a), np.sin(a)
     return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
 
 
 def rot_y(a: float) -> np.ndarray:
+    """Ry(a) = [[c, 0, s], [0, 1, 0], [−s, 0, c]]."""
     c, s = np.cos(a), np.sin(a)
     return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
 
 
 def rot_z(a: float) -> np.ndarray:
+    """Rz(a) = [[c, −s, 0], [s, c, 0], [0, 0, 1]]."""
     c, s = np.cos(a), np.sin(a)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
@@ -35,11 +42,6 @@ def rpy_from_matrix(R: np.ndarray) -> np.ndarray:
 def tilt(R: np.ndarray) -> float:
     """Angle between the deck normal R e_z and the world vertical (rad)."""
     return float(np.arccos(np.clip(R[2, 2], -1.0, 1.0)))
-
-
-def wrap(a: np.ndarray) -> np.ndarray:
-    """Angles wrapped to (-pi, pi]."""
-    return -((-np.asarray(a) + np.pi) % (2.0 * np.pi) - np.pi)
 
 
 def rotations_rpy(rpy: np.ndarray) -> np.ndarray:

@@ -89,3 +89,14 @@ def test_nan_metrics_are_refused(tmp_path):
     with pytest.raises(StageError, match="NaN"):
         materialise(_stage(tmp_path, lambda ctx: {"v": float("nan")}), cfg, {}, tmp_path, "k3", force=False)
     assert not (tmp_path / "s" / "k3").exists()
+
+
+def test_key_follows_the_content_of_input_files(tmp_path):
+    data = tmp_path / "table.csv"
+    data.write_text("a,b\n1,2\n")
+    cfg = OmegaConf.create({"seed": 0, "g": {"data": str(data)}})
+    st = KNOWN["a"]
+    k0 = cache_key(st, cfg, {})
+    assert cache_key(st, cfg, {}) == k0
+    data.write_text("a,b\n1,3\n")
+    assert cache_key(st, cfg, {}) != k0

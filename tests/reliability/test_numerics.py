@@ -13,7 +13,7 @@ import pytest
 from omegaconf import OmegaConf
 
 from pipeline.artifacts import StageContext, dump_json, nonfinite
-from pipeline.errors import StageError, require_finite
+from pipeline.errors import DataError, StageError, require_finite
 from pipeline.runner import cache_key, materialise, registry
 from tests.reliability import harness
 
@@ -79,17 +79,16 @@ def test_require_finite_names_signal_and_time():
     require_finite("filter state", np.ones(3))
 
 
-def test_stage_with_nonfinite_metric_leaves_no_entry(tmp_path):
-    """The real calibration stage on a raw reading of 'inf' (which its reader accepts): refused at the boundary
-    naming the signal, and no cache entry is kept."""
+def test_infinite_raw_reading_is_refused_and_leaves_no_entry(tmp_path):
+    """The real calibration stage on a raw reading of 'inf': a DataError naming the file, sensor and weight,
+    and no cache entry is kept."""
     bad = tmp_path / "inf.csv"
     bad.write_text("sensor,0,20,50\n1,5,6,inf\n2,1,2,3\n")
     st = registry()["calibration"]
     cfg = OmegaConf.create(OmegaConf.to_container(harness.base(), resolve=False))
     cfg.calibration.data = str(bad)
-    with pytest.raises(StageError) as err:
+    with pytest.raises(DataError, match=r"inf.csv: sensor 1, 50 g: missing, non-numeric or infinite"):
         materialise(st, cfg, {}, tmp_path / "cache", cache_key(st, cfg, {}), force=False)
-    assert " is nan" in str(err.value) or " is inf" in str(err.value), err.value
     assert harness.entries(tmp_path / "cache") == [] and harness.scratch(tmp_path / "cache") == []
 
 

@@ -1,4 +1,4 @@
-"""Shared S4 fixtures: the shipped config (conf/s4/model_s4.yaml over the schema) and its parameters."""
+"""Shared S4 fixtures: the shipped config (conf/s4/model_s4.yaml over the schema), its parameters and model."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -7,6 +7,7 @@ import pytest
 from omegaconf import OmegaConf
 
 from pipeline.s4.geometry import params_from_dict
+from pipeline.s4.model import build_model, paper_masses
 from pipeline.schemas import s4 as schema
 
 CONF = Path(__file__).resolve().parents[2] / "conf" / "s4" / "model_s4.yaml"
@@ -32,3 +33,9 @@ def s4_dict():
 @pytest.fixture(scope="session")
 def params():
     return params_from_dict(OmegaConf.to_container(shipped_cfg(), resolve=True))
+
+
+@pytest.fixture(scope="module")
+def point(params):
+    """The Pinocchio model with the paper's point masses."""
+    return build_model(params, paper_masses(params.mass))

@@ -5,15 +5,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from pipeline.s4.model import (build_model, configuration, frame_tree, paper_masses, pipe_placement,
+from pipeline.s4.model import (build_model, configuration, frame_tree, pipe_placement,
                                split_masses)
 
 D = 0.1016
-
-
-@pytest.fixture(scope="module")
-def point(params):
-    return build_model(params, paper_masses(params.mass))
 
 
 @pytest.fixture(scope="module")

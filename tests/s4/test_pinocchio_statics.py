@@ -4,18 +4,13 @@ import math
 import numpy as np
 import pytest
 
-from pipeline.s4.model import build_model, paper_masses, split_masses
+from pipeline.s4.model import build_model, split_masses
 from pipeline.s4.pinocchio_statics import relative_gap, sweep
 from pipeline.s4.statics import half_statics, pitch_statics, roll_statics
 
 D = 0.1016
 ANGLES = np.radians(np.linspace(0, 90, 46))
 ROLL = np.radians(np.linspace(0, 180, 46))
-
-
-@pytest.fixture(scope="module")
-def point(params):
-    return build_model(params, paper_masses(params.mass))
 
 
 @pytest.fixture(scope="module")
@@ -54,7 +49,7 @@ def test_sea_torque_within_half_percent(pitch, params):
         assert relative_gap(pitch.tau_sea[:, k], half_statics(params, ANGLES, side).tau_sea) < 5e-3
 
 
-def test_exact_with_geometric_levers(point, pitch, params):
+def test_exact_with_geometric_levers(pitch, params):
     """The only gap left is d2 of Table 6.4 (53.93 mm) vs the 53.97 mm the other dimensions imply."""
     g = params.with_geometric_levers()
     assert relative_gap(pitch.r_drive[:, 0], pitch_statics(g, ANGLES).r1) < 1e-9

@@ -32,7 +32,7 @@ def params():
                         loadcell_std=np.full(8, LC), latency_s=LAT, initial_std=(0.5, 5.0, 1.5))
 
 
-def run(f, enc, lc, joint=False):
+def run(f, enc, lc):
     est, nis, dof = np.empty((N, 8)), [], []
     for k in range(N):
         z_lc = lc[k] if np.isfinite(lc[k]).any() else None

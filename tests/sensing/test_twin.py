@@ -17,7 +17,7 @@ def runs(rig, model, profile, loadcells, params, reference, dynamics):
     return out
 
 
-def test_runs_complete_and_follow_the_reference(runs, rig):
+def test_runs_complete_and_follow_the_reference(runs):
     for res in runs.values():
         assert res.completed and res.stop_time == pytest.approx(2.3)
         state = ev.state_scores(res)["rmse"]

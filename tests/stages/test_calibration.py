@@ -3,7 +3,7 @@ import json
 
 import pytest
 
-from tests.helpers import metrics, read_mcap, run_pipeline
+from tests.helpers import metrics, one_error_line, read_mcap, run_pipeline
 
 
 @pytest.fixture(scope="module")
@@ -49,14 +49,6 @@ def test_second_run_is_cached_and_rerun_recomputes(first_run):
     assert "calibration: computed" in changed.stdout
 
 
-def one_error_line(proc):
-    assert proc.returncode != 0
-    lines = [line for line in proc.stderr.splitlines() if line.strip()]
-    assert len(lines) == 1, proc.stderr
-    assert "Traceback" not in proc.stderr
-    return lines[0]
-
-
 @pytest.mark.parametrize("override, expected", [
     ("stages=[calibration,nope]", "stages: unknown stage 'nope'; known stages:"),
     ("rerun=[nope]", "rerun: unknown stage 'nope'"),
@@ -71,7 +63,8 @@ def test_bad_input_is_one_line(tmp_path, override, expected):
 
 
 @pytest.mark.parametrize("content, expected", [
-    ("sensor,0,20\n1,5,x\n", "sensor 1, 20 g: missing or non-numeric"),
+    ("sensor,0,20\n1,5,x\n", "sensor 1, 20 g: missing, non-numeric or infinite"),
+    ("sensor,0,20\n1,5,inf\n", "sensor 1, 20 g: missing, non-numeric or infinite"),
     ("sensor,zero,20\n1,5,6\n", "weight column headers must be numbers"),
     ("a,b\n1,2\n", "expected a 'sensor' column"),
     ('sensor,0,20\n1,"5,6\n', "not a readable CSV"),

@@ -7,7 +7,7 @@ import pandas as pd
 import pytest
 
 from pipeline.vision.invalid import REASONS
-from tests.helpers import metrics, read_mcap, run_pipeline
+from tests.helpers import metrics, one_error_line, read_mcap, run_once, run_pipeline
 
 TINY = ("stages=[camera]", "camera.resolution=[820,616]", "camera.case1.frames=6", "camera.case2.max_frames=25",
         "camera.offset.frames=8", "camera.hardware.frames=5", "camera.detector_compare_frames=2",
@@ -17,9 +17,7 @@ TINY = ("stages=[camera]", "camera.resolution=[820,616]", "camera.case1.frames=6
 
 @pytest.fixture(scope="module")
 def camera_run(tmp_path_factory):
-    base = tmp_path_factory.mktemp("camera")
-    run_pipeline(*TINY, cache_dir=base / "cache", run_dir=base / "run", check=True)
-    return base / "run" / "camera"
+    return run_once(tmp_path_factory, "camera", *TINY)
 
 
 def test_metrics_contract(camera_run):
@@ -80,7 +78,4 @@ def test_invalid_frames_are_counted_not_estimated(camera_run):
 ])
 def test_bad_config_is_one_line(tmp_path, override, expected):
     proc = run_pipeline("stages=[camera]", override, cache_dir=tmp_path / "cache")
-    assert proc.returncode != 0
-    lines = [line for line in proc.stderr.splitlines() if line.strip()]
-    assert len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr
-    assert expected in lines[0]
+    assert expected in one_error_line(proc)

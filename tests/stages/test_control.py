@@ -2,7 +2,7 @@
 import pandas as pd
 import pytest
 
-from tests.helpers import metrics, read_mcap, run_pipeline
+from tests.helpers import metrics, one_error_line, read_mcap, run_once, run_pipeline
 
 SHORT = ("stages=[control]", "trajectory.duration_s=2", "trajectory.ramp_s=0.5", "trajectory.rest_s=0.5",
          "landing.time_s=1.5")
@@ -11,9 +11,7 @@ KEYS = ("surge_m", "sway_m", "heave_m", "roll_deg", "pitch_deg", "yaw_deg")
 
 @pytest.fixture(scope="module")
 def es_run(tmp_path_factory):
-    base = tmp_path_factory.mktemp("control")
-    run_pipeline(*SHORT, cache_dir=base / "cache", run_dir=base / "run", check=True)
-    return base / "run" / "control"
+    return run_once(tmp_path_factory, "control", *SHORT)
 
 
 def test_metrics_have_the_contract_keys(es_run):
@@ -62,6 +60,4 @@ def test_an_unfollowable_trajectory_is_reported_not_fatal(tmp_path):
                                           ("controller.rate_hz=300", "controller.rate_hz")])
 def test_bad_config_is_one_line_naming_the_key(tmp_path, override, key):
     proc = run_pipeline(*SHORT, override, cache_dir=tmp_path / "cache", run_dir=tmp_path / "run")
-    assert proc.returncode != 0
-    err = proc.stderr.strip().splitlines()
-    assert len(err) == 1 and key in err[0], proc.stderr[-1000:]
+    assert key in one_error_line(proc)

@@ -1,7 +1,7 @@
 """The fusion stage through the real CLI: metrics contract, artifacts, drop-outs, one-line config and data errors."""
 import pytest
 
-from tests.helpers import metrics, read_mcap, run_pipeline
+from tests.helpers import metrics, one_error_line, read_mcap, run_once, run_pipeline
 
 SHORT = ("stages=[fusion]", "trajectory.duration_s=2", "trajectory.rest_s=0.3", "trajectory.ramp_s=0.8",
          "sensors.ablation=false")
@@ -11,14 +11,12 @@ FAULTS = ("sensors.dropouts.packet_loss=0.1", "sensors.dropouts.nan_prob=0.05", 
 
 @pytest.fixture(scope="module")
 def short_run(tmp_path_factory):
-    base = tmp_path_factory.mktemp("fusion")
-    run_pipeline(*SHORT, *FAULTS, cache_dir=base / "cache", run_dir=base / "run", check=True)
-    return base
+    return run_once(tmp_path_factory, "fusion", *SHORT, *FAULTS)
 
 
 @pytest.mark.slow
 def test_metrics_contract(short_run):
-    m = metrics(short_run / "run", "fusion")
+    m = metrics(short_run.parent, "fusion")
     assert m["update_hz"] == 10 and m["feedback"] == "loadcell"
     assert {"loadcell", "encoder", "complementary", "kalman"} <= set(m["tension_rmse_n"])
     assert set(m["tracking_rmse_n"]) == {"lower", "upper"}
@@ -31,7 +29,7 @@ def test_metrics_contract(short_run):
 
 @pytest.mark.slow
 def test_dropouts_counted_not_hidden(short_run):
-    m = metrics(short_run / "run", "fusion")
+    m = metrics(short_run.parent, "fusion")
     g = m["gaps"]
     assert g["packets_lost"] >= 4 and g["nan_values"] >= 1 and g["longest_gap_s"] >= 0.4 - 1e-9
     assert all(r["completed"] for r in m["runs"].values())
@@ -39,11 +37,10 @@ def test_dropouts_counted_not_hidden(short_run):
 
 @pytest.mark.slow
 def test_artifacts(short_run):
-    out = short_run / "run" / "fusion"
     for name in ("twin.parquet", "runs.csv", "fig_4_13.png", "fig_4_15.png", "fusion_estimators.png",
                  "fusion_feedback.png", "fusion.mcap"):
-        assert (out / name).exists(), name
-    topics = {topic for topic, _, _ in read_mcap(out / "fusion.mcap")}
+        assert (short_run / name).exists(), name
+    topics = {topic for topic, _, _ in read_mcap(short_run / "fusion.mcap")}
     assert {"/tension", "/platform/pose", "/platform/pose_fk", "/platform/pose_desired", "/loadcell/sample"} <= topics
 
 
@@ -58,15 +55,14 @@ def test_artifacts(short_run):
 ])
 def test_config_errors_name_the_key(tmp_path, override, key):
     proc = run_pipeline(*SHORT, override, cache_dir=tmp_path / "cache")
-    assert proc.returncode != 0
-    lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith(f"error: {key}:"), proc.stderr[-500:]
+    assert one_error_line(proc).startswith(f"error: {key}:")
 
 
 @pytest.mark.slow
 def test_missing_calibration_for_a_cable(short_run):
-    proc = run_pipeline(*SHORT, "sensors.loadcell.sensor_ids=[1,2,3,4,5,6,7,9]", cache_dir=short_run / "cache",
-                        run_dir=short_run / "bad")
+    base = short_run.parents[1]   # the upstream stages come from the fixture's cache
+    proc = run_pipeline(*SHORT, "sensors.loadcell.sensor_ids=[1,2,3,4,5,6,7,9]", cache_dir=base / "cache",
+                        run_dir=base / "bad")
     assert proc.returncode != 0
     line = proc.stderr.strip().splitlines()[-1]
     assert "calibration" in line and "metrics.json" in line and "sensor 9" in line
@@ -77,7 +73,7 @@ def test_paper_rows_resolve(short_run):
     from pipeline.artifacts import ROOT
     from pipeline.report.paper import comparisons, load_paper
 
-    m = metrics(short_run / "run", "fusion")
+    m = metrics(short_run.parent, "fusion")
     rows = load_paper(ROOT / "data" / "paper" / "fusion.csv")
     used, skipped = comparisons(rows, m)
     assert len(used) == 10 and skipped == 10          # the 10 Hz rows apply to this run, the 1 Hz rows do not

@@ -5,7 +5,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.helpers import metrics, read_mcap, run_pipeline
+from tests.helpers import metrics, one_error_line, read_mcap, run_once, run_pipeline
 
 ROOT = Path(__file__).resolve().parents[2]
 SMALL = ("stages=[s4]", "s4.sweep.step_deg=5", "s4.sweep.mcap_step_deg=30")
@@ -13,9 +13,7 @@ SMALL = ("stages=[s4]", "s4.sweep.step_deg=5", "s4.sweep.mcap_step_deg=30")
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
-    base = tmp_path_factory.mktemp("s4")
-    run_pipeline(*SMALL, cache_dir=base / "cache", run_dir=base / "run", check=True)
-    return base / "run" / "s4"
+    return run_once(tmp_path_factory, "s4", *SMALL)
 
 
 def test_metrics(run):
@@ -60,13 +58,6 @@ def test_paper_csv_metrics_exist(run):
             for part in row["metric"].split("."):
                 node = node[int(part)] if isinstance(node, list) else node[part]
             assert isinstance(node, (int, float)), row["item"]
-
-
-def one_error_line(proc):
-    assert proc.returncode != 0
-    lines = [line for line in proc.stderr.splitlines() if line.strip()]
-    assert len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr
-    return lines[0]
 
 
 @pytest.mark.parametrize("override, expected", [

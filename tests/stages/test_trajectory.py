@@ -5,7 +5,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from tests.helpers import metrics, read_mcap, run_pipeline
+from tests.helpers import metrics, one_error_line, read_mcap, run_once, run_pipeline
 
 COLUMNS = ["t", "x", "y", "z", "roll", "pitch", "yaw", "vx", "vy", "vz", "vroll", "vpitch", "vyaw",
            "ax", "ay", "az", "aroll", "apitch", "ayaw"]
@@ -13,18 +13,13 @@ COLUMNS = ["t", "x", "y", "z", "roll", "pitch", "yaw", "vx", "vy", "vz", "vroll"
 
 @pytest.fixture(scope="module")
 def periodic_run(tmp_path_factory):
-    base = tmp_path_factory.mktemp("traj")
-    run_pipeline("stages=[trajectory]", cache_dir=base / "cache", run_dir=base / "run", check=True)
-    return base / "run" / "trajectory"
+    return run_once(tmp_path_factory, "trajectory", "stages=[trajectory]")
 
 
 @pytest.fixture(scope="module")
 def ship_run(tmp_path_factory):
-    base = tmp_path_factory.mktemp("ship")
-    run_pipeline("stages=[trajectory]", "trajectory=perry_ss6_paper", "trajectory.duration_s=12",
-                 "trajectory.ramp_s=2", "trajectory.dt_s=0.002", cache_dir=base / "cache", run_dir=base / "run",
-                 check=True)
-    return base / "run" / "trajectory"
+    return run_once(tmp_path_factory, "trajectory", "stages=[trajectory]", "trajectory=perry_ss6_paper",
+                    "trajectory.duration_s=12", "trajectory.ramp_s=2", "trajectory.dt_s=0.002")
 
 
 def test_periodic_metrics_are_table_4_1(periodic_run):
@@ -78,7 +73,4 @@ def test_leaving_the_workspace_is_a_warning_with_time_ranges(tmp_path):
 ])
 def test_bad_input_is_one_line(tmp_path, override, expected):
     proc = run_pipeline("stages=[trajectory]", "trajectory=perry_ss6", override, cache_dir=tmp_path / "cache")
-    assert proc.returncode != 0
-    lines = [line for line in proc.stderr.splitlines() if line.strip()]
-    assert len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr
-    assert expected in lines[0]
+    assert expected in one_error_line(proc)

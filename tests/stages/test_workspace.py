@@ -5,7 +5,7 @@ import pandas as pd
 import pytest
 import trimesh
 
-from tests.helpers import metrics, read_mcap, run_pipeline
+from tests.helpers import metrics, one_error_line, read_mcap, run_once, run_pipeline
 
 SMALL = ("stages=[workspace]", "workspace.grid_step_m=0.04", "workspace.cases=[[0,0,0],[30,0,2]]",
          "workspace.fcl_sample=300", "workspace.trends_grid_step_m=0.09")
@@ -13,9 +13,7 @@ SMALL = ("stages=[workspace]", "workspace.grid_step_m=0.04", "workspace.cases=[[
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
-    base = tmp_path_factory.mktemp("workspace")
-    run_pipeline(*SMALL, cache_dir=base / "cache", run_dir=base / "run", check=True)
-    return base / "run" / "workspace"
+    return run_once(tmp_path_factory, "workspace", *SMALL)
 
 
 def test_metrics(run):
@@ -65,11 +63,7 @@ def test_mcap_scene(run):
 
 
 def _error(tmp_path, *overrides: str) -> str:
-    proc = run_pipeline(*SMALL, *overrides, cache_dir=tmp_path / "cache")
-    assert proc.returncode != 0
-    lines = [line for line in proc.stderr.strip().splitlines() if line.strip()]
-    assert len(lines) == 1, proc.stderr
-    return lines[0]
+    return one_error_line(run_pipeline(*SMALL, *overrides, cache_dir=tmp_path / "cache"))
 
 
 @pytest.mark.parametrize(("override", "key"), [

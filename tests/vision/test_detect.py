@@ -56,6 +56,6 @@ def test_missing_marker_keeps_the_order(small_cam, deck):
     assert np.all(np.isnan(uv[4])) and np.max(np.abs(np.delete(uv, 4, 0) - np.delete(truth, 4, 0))) < 0.1
 
 
-def test_unknown_detector(small_cam, deck):
+def test_unknown_detector():
     with pytest.raises(ValueError):
         detect(np.zeros((10, 10), np.uint8), "hough")

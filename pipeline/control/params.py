@@ -1,0 +1,16 @@
+"""``params_from_dict(cfg)``: ControllerParams from the plain ``controller`` config subtree."""
+from __future__ import annotations
+
+from dataclasses import fields
+from typing import Any, Mapping
+
+from pipeline.control.base import ControllerParams
+
+
+def params_from_dict(cfg: Mapping[str, Any], **override: Any) -> ControllerParams:
+    """The ControllerParams fields found in ``cfg`` (``OmegaConf.to_container(cfg.controller, resolve=True)``;
+    other keys, e.g. ``name`` or ``plant_dt_s``, are ignored), then ``override`` (e.g. ``rate_hz=10.0``)."""
+    kw = {f.name: cfg[f.name] for f in fields(ControllerParams) if f.name in cfg}
+    if "tracking_weights" in kw:
+        kw["tracking_weights"] = tuple(float(w) for w in kw["tracking_weights"])
+    return ControllerParams(**{**kw, **override})
