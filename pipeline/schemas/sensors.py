@@ -11,15 +11,12 @@ from dataclasses import dataclass, field
 from omegaconf import DictConfig
 
 from pipeline.errors import finite, non_negative, positive, require
+from pipeline.sensing.twin import FEEDBACKS, FEEDFORWARDS, FILTERS, PID_MODES
 
 GROUP = "sensors"
-FEEDBACKS = ("loadcell", "fused")
 SOURCES = ("model", "twin")
-FEEDFORWARDS = ("kinematic", "none")
 NOISE_UNITS = ("kgf", "N")
 FITS = ("plain", "robust")
-PID_MODES = ("simc", "fixed")
-FILTERS = ("per_cable", "joint")
 
 
 @dataclass
