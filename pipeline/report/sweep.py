@@ -110,8 +110,10 @@ class Pivot:
     ours: dict[tuple[str, str], Comparison]   # (metric, column) -> comparison, where a job matched
 
 
-def _column(row: PaperRow) -> str:
-    return ";".join(row.match.values())
+def _columns(group: list[PaperRow]) -> dict[int, str]:
+    """Column name of each row: its match values, without the keys every row of the group matches alike."""
+    common = {k for k in group[0].match if len({r.match.get(k) for r in group}) == 1}
+    return {id(r): ";".join(v for k, v in r.match.items() if k not in common) or "all" for r in group}
 
 
 def _label(row: PaperRow) -> str:
@@ -140,15 +142,16 @@ def pivots(stage: str, rows: list[PaperRow], runs: list[tuple[Job, StageRun]]) -
         labels = {m: _label(next(r for r in group if r.metric == m)) for m in metrics}
         paper, ours = {}, {}
         ambiguous = False
+        column = _columns(group)
         for r in group:
-            cell = (r.metric, _column(r))
+            cell = (r.metric, column[id(r)])
             paper[cell] = r
             hits = [(j, st) for j, st in runs if applies(r, st.metrics or {})]
             ambiguous |= len(hits) > 1
             if hits:
                 ours[cell] = compare(r, hits[0][1].metrics or {})
         if ours and not ambiguous:
-            out.append(Pivot(stage, source, list(dict.fromkeys(_column(r) for r in group)),
+            out.append(Pivot(stage, source, list(dict.fromkeys(column[id(r)] for r in group)),
                              [(m, labels[m]) for m in metrics], paper, ours))
     return out
 
