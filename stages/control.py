@@ -10,16 +10,13 @@ from __future__ import annotations
 
 import logging
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 from omegaconf import OmegaConf
 
 from pipeline.control import metrics as M
 from pipeline.control.factory import make_controller
+from pipeline.control.figures import errors_figure, lyapunov_figure, tensions_figure
 from pipeline.control.params import params_from_dict
 from pipeline.control.plant import Plant, PlatformModel
 from pipeline.control.simulate import Landing, Reference, SimResult, plant_mass, simulate
@@ -35,70 +32,6 @@ from pipeline.runner import StageContext, stage
 
 log = logging.getLogger(__name__)
 LOG_RATE_HZ = 20.0
-SHOW = np.array([1e3, 1e3, 1e3, *[np.rad2deg(1.0)] * 3])   # error display units: mm, deg
-LABELS = ["surge (mm)", "sway (mm)", "heave (mm)", "roll (°)", "pitch (°)", "yaw (°)"]
-
-
-def _mark(ax, landing: Landing | None, spans: list[list[float]]) -> None:
-    if landing is not None and landing.mass_kg > 0:
-        ax.axvline(landing.time_s, color="k", ls="--", lw=0.8)
-    for a, b in spans:
-        ax.axvspan(a, b, color="red", alpha=0.12, lw=0)
-
-
-def _fig_errors(sim: SimResult, err: np.ndarray, landing: Landing | None, spans: list[list[float]], title: str):
-    fig, axes = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
-    shown = err * SHOW
-    for j in range(3):
-        axes[0].plot(sim.t, shown[:, j], lw=0.8, label=LABELS[j].split()[0])
-        axes[1].plot(sim.t, shown[:, j + 3], lw=0.8, label=LABELS[j + 3].split()[0])
-    axes[0].set_ylabel("position error (mm)")
-    axes[1].set_ylabel("rotation error (°)")
-    axes[1].set_xlabel("time (s)")
-    for ax in axes:
-        _mark(ax, landing, spans)
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8, ncol=3)
-    fig.suptitle(title)
-    fig.tight_layout()
-    return fig
-
-
-def _fig_tensions(sim: SimResult, rig: Rig, landing: Landing | None, spans: list[list[float]], title: str):
-    fig, axes = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
-    t = sim.t[sim.idx]
-    for ax, sel, name in ((axes[0], rig.upper, "upper"), (axes[1], ~rig.upper, "lower")):
-        for i in np.flatnonzero(sel):
-            ax.step(t, sim.tau[:, i], where="post", lw=0.8, label=f"cable {i + 1}")
-        for lim in (rig.tension_min, rig.tension_max):
-            ax.axhline(lim, color="r", lw=1.0, ls=":")
-        _mark(ax, landing, spans)
-        ax.set_ylabel(f"{name} tension (N)")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=7, ncol=4)
-    axes[1].set_xlabel("time (s)")
-    fig.suptitle(title)
-    fig.tight_layout()
-    return fig
-
-
-def _fig_lyapunov(sim: SimResult, chk: M.ClfCheck, landing: Landing | None, title: str):
-    fig, axes = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
-    t = sim.t[sim.idx]
-    axes[0].semilogy(t, np.maximum(sim.V, 1e-16), lw=0.8, label="V (controller, each step)")
-    axes[0].semilogy(t[:len(chk.V0)], np.maximum(chk.V0, 1e-16), lw=0.8, alpha=0.7, label="V (plant)")
-    axes[0].set_ylabel("V")
-    axes[1].plot(t, sim.Vdot, lw=0.8, label="V̇ (controller model)")
-    axes[1].plot(t[:len(chk.Vdot)], chk.Vdot, lw=0.6, alpha=0.7, label="V̇ (plant, interval mean)")
-    axes[1].set_ylabel("V̇")
-    axes[1].set_xlabel("time (s)")
-    for ax in axes:
-        _mark(ax, landing, [])
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
-    fig.suptitle(title)
-    fig.tight_layout()
-    return fig
 
 
 def _write_mcap(ctx: StageContext, sim: SimResult, ref: Reference, rig: Rig) -> None:
@@ -205,11 +138,11 @@ def run(ctx: StageContext) -> dict:
     land = (f"; dashed: {landing.mass_kg:g} kg landing at {landing.time_s:g} s "
             f"({'announced' if landing.announced else 'unannounced'})") if landing else ""
     red = "; red: reference outside the wrench-feasible set" if spans else ""
-    ctx.figure("fig_4_4", _fig_errors(sim, err, landing, spans, f"Tracking error, {what}"),
+    ctx.figure("fig_4_4", errors_figure(sim, err, landing, spans, f"Tracking error, {what}"),
                f"Tracking errors, {what} (cf. Fig. 4.4){land}{red}")
-    ctx.figure("fig_4_5", _fig_tensions(sim, rig, landing, spans, f"Cable tensions, {what}"),
+    ctx.figure("fig_4_5", tensions_figure(sim, rig, landing, spans, f"Cable tensions, {what}"),
                f"Cable tensions with the limits (dotted), {what} (cf. Fig. 4.5){land}{red}")
-    ctx.figure("fig_4_6", _fig_lyapunov(sim, chk, landing, f"CLF, {what}"),
+    ctx.figure("fig_4_6", lyapunov_figure(sim, chk, landing, f"CLF, {what}"),
                f"The controller's V and V̇ at each control step and on the plant (cf. Fig. 4.6), {what}{land}")
     _write_mcap(ctx, sim, ref, rig)
     return metrics

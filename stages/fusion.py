@@ -14,10 +14,6 @@ import math
 from dataclasses import replace
 from typing import Any, Callable
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 from omegaconf import OmegaConf
@@ -36,6 +32,7 @@ from pipeline.runner import StageContext, stage
 from pipeline.sensing import evaluate as ev
 from pipeline.sensing.cable import stiffness
 from pipeline.sensing.desired import DesiredTensions, TwinFeedback, model_profile
+from pipeline.sensing.figures import estimators_figure, feedback_figure, states_figure, tensions_figure
 from pipeline.sensing.loadcell_model import LoadCellArray, noise_grams
 from pipeline.sensing.motor import RPM, GearMotor
 from pipeline.sensing.twin import (CableModel, Dropouts, FusionTuning, PidTuning, TwinDynamics, TwinParams,
@@ -164,101 +161,6 @@ def _overall(s: dict[str, float]) -> float:
     return math.sqrt(0.5 * (s["lower"] ** 2 + s["upper"] ** 2))
 
 
-# --- figures ------------------------------------------------------------------------------------------
-def _fig_tensions(runs: dict[str, TwinResult], rig: Rig) -> plt.Figure:
-    fig, axes = plt.subplots(2, 1, figsize=(11, 7), sharex=True)
-    for ax, (name, hz) in zip(axes, (("hz1_loadcell", 1), ("hz10_loadcell", 10))):
-        res = runs[name]
-        got = np.isfinite(res.arrival_t)
-        for i in range(8):
-            color = "tab:blue" if rig.upper[i] else "tab:red"
-            ax.step(res.t, res.desired[:, i], where="post", color=color, lw=1.0)
-            ax.plot(res.sample_t[got], res.samples[got, i], ".", color=color, ms=2.5)
-        ax.set_title(f"{hz} Hz desired-tension update: desired (steps) and measured load-cell samples (dots)",
-                     fontsize=9)
-        ax.set_ylabel("tension (N)")
-        ax.grid(alpha=0.3)
-    axes[-1].set_xlabel("t (s)")
-    fig.tight_layout()
-    return fig
-
-
-def _fig_states(runs: dict[str, TwinResult]) -> plt.Figure:
-    fig, axes = plt.subplots(6, 2, figsize=(12, 11), sharex=True)
-    scale = np.r_[100.0, 100.0, 100.0, np.degrees(1.0), np.degrees(1.0), np.degrees(1.0)]
-    units = ["cm"] * 3 + ["deg"] * 3
-    for col, (name, hz) in enumerate((("hz1_loadcell", 1), ("hz10_loadcell", 10))):
-        res = runs[name]
-        rel = np.r_[res.pose_ref[0, :3], 0.0, 0.0, 0.0]
-        for j in range(6):
-            ax = axes[j, col]
-            ax.plot(res.t, (res.pose_ref[:, j] - rel[j]) * scale[j], "k-", lw=1.0, label="desired")
-            ax.plot(res.t, (res.pose[:, j] - rel[j]) * scale[j], "--", color="tab:orange", lw=1.0, label="actual")
-            ax.set_ylabel(f"{DOFS[j]} ({units[j]})", fontsize=8)
-            ax.grid(alpha=0.3)
-        axes[0, col].set_title(f"{hz} Hz desired-tension update", fontsize=9)
-    axes[0, 0].legend(fontsize=7)
-    axes[-1, 0].set_xlabel("t (s)")
-    axes[-1, 1].set_xlabel("t (s)")
-    fig.tight_layout()
-    return fig
-
-
-def _fig_estimators(res: TwinResult, scores: dict[str, dict[str, Any]], cable: int) -> plt.Figure:
-    fig, (ax0, ax1) = plt.subplots(1, 2, figsize=(13, 4.5), gridspec_kw={"width_ratios": [2, 1]})
-    for name, style in (("loadcell", "tab:gray"), ("encoder", "tab:green"), ("complementary", "tab:purple"),
-                        ("kalman_per_cable", "tab:blue"), ("kalman_joint", "tab:red")):
-        ax0.plot(res.t, res.estimates[name][:, cable] - res.tension[:, cable], color=style, lw=0.8, label=name)
-    ax0.set_title(f"estimate − true tension, cable {cable}", fontsize=9)
-    ax0.set_xlabel("t (s)")
-    ax0.set_ylabel("error (N)")
-    ax0.grid(alpha=0.3)
-    ax0.legend(fontsize=7)
-    width = 0.8 / len(scores)
-    for k, (run, sc) in enumerate(scores.items()):
-        ax1.bar(np.arange(len(ESTIMATORS)) + k * width, [sc["tension_rmse_n"][n] or 0.0 for n in ESTIMATORS], width,
-                label=run)
-    ax1.set_xticks(np.arange(len(ESTIMATORS)) + 0.4 - width / 2, ESTIMATORS, rotation=35, fontsize=7, ha="right")
-    ax1.set_ylabel("tension RMSE vs true (N)")
-    ax1.set_yscale("log")
-    ax1.legend(fontsize=6)
-    ax1.grid(alpha=0.3, axis="y")
-    fig.tight_layout()
-    return fig
-
-
-def _fig_feedback(runs: dict[str, TwinResult], scores: dict[str, dict[str, Any]], rig: Rig) -> plt.Figure:
-    fig, (ax0, ax1) = plt.subplots(1, 2, figsize=(13, 4.5), gridspec_kw={"width_ratios": [2, 1]})
-    cable = int(np.flatnonzero(~rig.upper)[0])
-    for name, color in (("hz10_loadcell", "tab:gray"), ("hz10_fused", "tab:blue")):
-        res = runs[name]
-        ax0.plot(res.t, res.tension[:, cable], color=color, lw=1.0, label=f"true tension, {name}")
-    ax0.step(runs["hz10_loadcell"].t, runs["hz10_loadcell"].desired[:, cable], "k--", where="post", lw=0.8,
-             label="desired")
-    ax0.set_title(f"10 Hz updates, lower cable {cable}: PID on load cell vs on the Kalman estimate", fontsize=9)
-    ax0.set_xlabel("t (s)")
-    ax0.set_ylabel("tension (N)")
-    ax0.legend(fontsize=7)
-    ax0.grid(alpha=0.3)
-    labels, ours, paper = [], [], []
-    for hz in (1.0, 10.0):
-        for group in ("lower", "upper"):
-            labels.append(f"{hz:g} Hz {group}")
-            ours.append([scores[f"hz{hz:g}_{fb}"]["tracking_rmse_n"][group] for fb in ("loadcell", "fused")])
-            paper.append(PAPER_TRACKING[hz][group])
-    x = np.arange(len(labels))
-    ours_arr = np.array(ours, dtype=float)
-    ax1.bar(x - 0.27, paper, 0.27, color="tab:orange", label="seed (measured)")
-    ax1.bar(x, ours_arr[:, 0], 0.27, color="tab:gray", label="twin, load-cell feedback")
-    ax1.bar(x + 0.27, ours_arr[:, 1], 0.27, color="tab:blue", label="twin, fused feedback")
-    ax1.set_xticks(x, labels, fontsize=7)
-    ax1.set_ylabel("tension tracking RMSE (N)")
-    ax1.legend(fontsize=7)
-    ax1.grid(alpha=0.3, axis="y")
-    fig.tight_layout()
-    return fig
-
-
 # --- artifacts ----------------------------------------------------------------------------------------
 def _table(res: TwinResult) -> pd.DataFrame:
     cols: dict[str, np.ndarray] = {"t": res.t}
@@ -368,16 +270,18 @@ def run(ctx: StageContext) -> dict:
     fused_name = "kalman_per_cable" if base.fusion.mode == "per_cable" else "kalman_joint"
     ctx.table("twin", _table(runs[pname]))
     ctx.csv("runs", pd.json_normalize([{"run": n, **_clean(s)} for n, s in scores.items()]))
-    ctx.figure("fig_4_13", _fig_tensions(runs, rig), "Desired and measured cable tension of the twin, 1 Hz and "
+    ctx.figure("fig_4_13", tensions_figure(runs, rig), "Desired and measured cable tension of the twin, 1 Hz and "
                "10 Hz desired-tension updates, PID on the low-passed load cell (cf. Fig. 4.13; red: lower, blue: "
                "upper cables)")
-    ctx.figure("fig_4_15", _fig_states(runs), "Desired (solid) and actual (dashed) platform state of the twin, "
+    ctx.figure("fig_4_15", states_figure(runs), "Desired (solid) and actual (dashed) platform state of the twin, "
                "1 Hz and 10 Hz updates (cf. Fig. 4.15)")
     compare = {n: scores[n] for n in ("hz1_loadcell", "hz10_loadcell", "hz10_fused", "hz1_fused")}
-    ctx.figure("fusion_estimators", _fig_estimators(runs[pname], compare, int(np.flatnonzero(~rig.upper)[0])),
+    lower = int(np.flatnonzero(~rig.upper)[0])
+    ctx.figure("fusion_estimators", estimators_figure(runs[pname], compare, lower, ESTIMATORS),
                "Tension estimators against the true twin tension: load cell alone, encoder alone (elastic FK), "
                "complementary and Kalman filters (seed §4.3 proposal); RMSE per run")
-    ctx.figure("fusion_feedback", _fig_feedback(runs, scores, rig), "PID feedback on the raw (low-passed) load cell "
-               "vs on the Kalman estimate; tracking RMSE beside the seed's measured values (§4.2.4)")
+    ctx.figure("fusion_feedback", feedback_figure(runs, scores, rig, PAPER_TRACKING), "PID feedback on the raw "
+               "(low-passed) load cell vs on the Kalman estimate; tracking RMSE beside the seed's measured values "
+               "(§4.2.4)")
     _mcap(ctx, runs[pname], fused_name)
     return _clean(metrics)

@@ -9,10 +9,6 @@ from __future__ import annotations
 
 import logging
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
 from omegaconf import OmegaConf
 
@@ -21,6 +17,7 @@ from pipeline.errors import StageError
 from pipeline.mcap_log import pose as fox_pose
 from pipeline.mcap_log import stamp
 from pipeline.motion import DOFS, generate
+from pipeline.motion.figures import envelope_figure, motion_figure
 from pipeline.motion.params import RANGE_KEYS
 from pipeline.motion.sampling import decimation
 from pipeline.motion.trajectory import Trajectory, intervals
@@ -57,42 +54,6 @@ def _paper_ranges(metrics: dict) -> dict[str, float]:
         if row.metric.startswith("range.") and applies(row, metrics):
             out.setdefault(row.metric.removeprefix("range."), row.paper)
     return out
-
-
-def _fig_motion(traj: Trajectory, bad: list[tuple[float, float]]):
-    fig, axes = plt.subplots(3, 2, figsize=(11, 7), sharex=True)
-    labels = ["surge (cm)", "sway (cm)", "heave (cm)", "roll (°)", "pitch (°)", "yaw (°)"]
-    shown = traj.pose * np.array([100, 100, 100, *[np.rad2deg(1.0)] * 3])
-    for j, ax in enumerate(axes.T.flat):
-        ax.plot(traj.t, shown[:, j], lw=1)
-        for a, b in bad:
-            ax.axvspan(a, b, color="red", alpha=0.15, lw=0)
-        ax.set_ylabel(labels[j])
-        ax.grid(alpha=0.3)
-    for ax in axes[-1]:
-        ax.set_xlabel("time (s)")
-    fig.suptitle(f"Desired platform motion: {traj.name}" + (" (red: outside the workspace)" if bad else ""))
-    fig.tight_layout()
-    return fig
-
-
-def _fig_envelope(name: str, ranges: dict[str, float], linear: dict[str, float] | None,
-                  paper: dict[str, float]):
-    fig, (ax_t, ax_r) = plt.subplots(1, 2, figsize=(10, 3.8))
-    series = [(name, ranges)] + ([("linear theory (gain 1)", linear)] if linear else []) + \
-             ([("paper (Table 4.1 / 4.2)", paper)] if paper else [])
-    width = 0.8 / len(series)
-    for ax, keys, scale, unit in ((ax_t, RANGE_KEYS[:3], 100.0, "cm"), (ax_r, RANGE_KEYS[3:], 1.0, "°")):
-        x = np.arange(3)
-        for i, (label, values) in enumerate(series):
-            ax.bar(x + (i - (len(series) - 1) / 2) * width, [values.get(k, np.nan) * scale for k in keys],
-                   width, label=label)
-        ax.set_xticks(x, [k.rsplit("_", 1)[0] for k in keys])
-        ax.set_ylabel(f"peak-to-peak ({unit})")
-        ax.grid(axis="y", alpha=0.3)
-    ax_t.legend(fontsize=8)
-    fig.tight_layout()
-    return fig
 
 
 def _write_mcap(ctx: StageContext, traj: Trajectory, home: np.ndarray, step: int) -> None:
@@ -152,10 +113,10 @@ def run(ctx: StageContext) -> dict:
         if not np.allclose(gains, 1.0):
             linear = metrics["linear_range"]
 
-    ctx.figure("fig_4_3", _fig_motion(traj, bad),
+    ctx.figure("fig_4_3", motion_figure(traj, bad),
                f"Desired platform motion '{traj.name}' (cf. Fig. 4.3): offsets from the home pose; "
                f"red spans: poses outside the workspace of rig {ctx.cfg.rig.get('name', '?')}")
-    ctx.figure("envelope", _fig_envelope(traj.name, ranges, linear, _paper_ranges(metrics)),
+    ctx.figure("envelope", envelope_figure(traj.name, ranges, linear, _paper_ranges(metrics)),
                f"Peak-to-peak envelope of '{traj.name}' against the paper's ranges (Table 4.1, or implied by "
                "Table 4.2 as RMSE / NRMSE for the ship model)")
     _write_mcap(ctx, traj, rig.home, step)

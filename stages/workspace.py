@@ -15,6 +15,7 @@ from pipeline.errors import ConfigError
 from pipeline.mcap_log import stamp
 from pipeline.rig import rig_from_dict
 from pipeline.rig.collision import CollisionScene, Obstacle, frame_members, load_mesh
+from pipeline.rig.figures import case_figure, table_3_2_figure
 from pipeline.rig.geometry import Rig
 from pipeline.rig.scene import cube, entity, rig_primitives
 from pipeline.rig.trends import TABLE_3_2, VARIANTS, check_trends, variant
@@ -180,58 +181,16 @@ def _write_mcap(ctx: StageContext, rig: Rig, positions: np.ndarray, case1: CaseM
 
 def _write_figures(ctx: StageContext, rig: Rig, positions: np.ndarray, maps: list[CaseMap], cfg: dict[str, Any],
                    design: str, cases: dict[str, Any]) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from matplotlib.colors import ListedColormap
-
     rng = np.random.default_rng(0)
-    step = cfg["grid_step_m"]
-    colours = ListedColormap(["#2ca02c", "#d9d9d9", "#d62728", "#ff7f0e", "#9467bd", "#8c564b"])
-    labels = ["feasible", "no tension solution", "cable-cable", "cable-platform", "frame", "mesh"]
     for k, number in FIGURES.items():
         if k > len(maps):
             continue
         m = maps[k - 1]
-        v = m.verdicts
-        reason = np.select([v["feasible"], ~v["static"], v["cable_cable"], v["cable_platform"], v["frame"]],
-                           [0, 1, 2, 3, 4], 5)
-        fig = plt.figure(figsize=(13, 4.4))
-        ax = fig.add_subplot(1, 3, 1, projection="3d")
-        pts = positions[v["feasible"]]
-        pts = pts[rng.permutation(len(pts))[:cfg["figure_points_max"]]]
-        ax.scatter(pts[:, 0], pts[:, 1], pts[:, 2], s=1, c=pts[:, 2], cmap="viridis", alpha=0.5)
-        ax.set(xlabel="x (m)", ylabel="y (m)", zlabel="z (m)", title=f"{design.upper()} case {k} {list(m.rpy_deg)}°")
-        for j, (axis, label) in enumerate(((2, "z"), (1, "y")), start=2):
-            values = np.unique(positions[:, axis])
-            level = values[np.argmin(np.abs(values - (rig.home[axis])))]
-            sel = positions[:, axis] == level
-            a, b = [i for i in range(3) if i != axis]
-            xs, ys = np.unique(positions[sel, a]), np.unique(positions[sel, b])
-            img = reason[sel].reshape(len(xs), len(ys)).T
-            sub = fig.add_subplot(1, 3, j)
-            half = step / 2.0
-            sub.imshow(img, origin="lower", cmap=colours, vmin=0, vmax=5, interpolation="nearest",
-                       extent=[xs[0] - half, xs[-1] + half, ys[0] - half, ys[-1] + half])
-            sub.set(xlabel=f"{'xyz'[a]} (m)", ylabel=f"{'xyz'[b]} (m)", title=f"slice {label} = {level:.3f} m")
-        handles = [plt.Rectangle((0, 0), 1, 1, color=colours(i)) for i in range(6)]
-        fig.legend(handles, labels, loc="lower center", ncol=6, fontsize=8)
+        fig = case_figure(rig, positions, m, k, design, cfg["grid_step_m"], cfg["figure_points_max"], rng)
         ctx.figure(f"fig_3_{number.split('.')[1]}_case{k}", fig,
                    f"Feasible workspace of {design.upper()}, case {k} (rpy {list(m.rpy_deg)}°): 3-D view and "
                    f"slices through the frame centre, coloured by the first failed check (cf. Fig. {number}).")
     paper = _paper_column(design, [c["rpy_deg"] for c in cases.values()])
-    idx = np.arange(1, len(cases) + 1)
-    fig, ax = plt.subplots(figsize=(8, 4))
-    ours = [c["feasible_pct"] for c in cases.values()]
-    ax.bar(idx - 0.2, ours, 0.4, label=f"this pipeline ({cfg['grid_step_m'] * 100:g} cm grid)")
-    if paper is not None:
-        ax.bar(idx + 0.2, paper, 0.4, label="seed Table 3.2")
-        for i, (o, p) in enumerate(zip(ours, paper), 1):
-            ax.annotate(f"{o - p:+.1f}", (i, max(o, p) + 0.8), ha="center", fontsize=8)
-    ax.plot(idx, [c["static_pct"] for c in cases.values()], "k.--", label="static only (τ ≥ 0)")
-    ax.set(xlabel="case (Table 3.1)", ylabel="feasible workspace volume (%)", xticks=idx,
-           title=f"Table 3.2, design {design.upper()}")
-    ax.legend(fontsize=8)
-    ctx.figure("table_3_2", fig, f"Table 3.2 column of {design.upper()}: feasible workspace volume per rotation "
-                                 "case, this pipeline beside the seed (differences in percentage points).")
+    ctx.figure("table_3_2", table_3_2_figure(cases, paper, design, cfg["grid_step_m"]),
+               f"Table 3.2 column of {design.upper()}: feasible workspace volume per rotation "
+               "case, this pipeline beside the seed (differences in percentage points).")

@@ -1,0 +1,84 @@
+"""Figures of the control stage (cf. seed Figs. 4.4–4.6): matplotlib, no state."""
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+
+from pipeline.control.metrics import ClfCheck
+from pipeline.control.simulate import Landing, SimResult
+from pipeline.rig.geometry import Rig
+
+SHOW = np.array([1e3, 1e3, 1e3, *[np.rad2deg(1.0)] * 3])   # error display units: mm, deg
+LABELS = ["surge (mm)", "sway (mm)", "heave (mm)", "roll (°)", "pitch (°)", "yaw (°)"]
+
+
+def _mark(ax: Axes, landing: Landing | None, spans: list[list[float]]) -> None:
+    if landing is not None and landing.mass_kg > 0:
+        ax.axvline(landing.time_s, color="k", ls="--", lw=0.8)
+    for a, b in spans:
+        ax.axvspan(a, b, color="red", alpha=0.12, lw=0)
+
+
+def errors_figure(sim: SimResult, err: np.ndarray, landing: Landing | None, spans: list[list[float]],
+                  title: str) -> Figure:
+    """Position (mm) and rotation (°) tracking errors over time (cf. Fig. 4.4)."""
+    fig, axes = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
+    shown = err * SHOW
+    for j in range(3):
+        axes[0].plot(sim.t, shown[:, j], lw=0.8, label=LABELS[j].split()[0])
+        axes[1].plot(sim.t, shown[:, j + 3], lw=0.8, label=LABELS[j + 3].split()[0])
+    axes[0].set_ylabel("position error (mm)")
+    axes[1].set_ylabel("rotation error (°)")
+    axes[1].set_xlabel("time (s)")
+    for ax in axes:
+        _mark(ax, landing, spans)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8, ncol=3)
+    fig.suptitle(title)
+    fig.tight_layout()
+    return fig
+
+
+def tensions_figure(sim: SimResult, rig: Rig, landing: Landing | None, spans: list[list[float]],
+                    title: str) -> Figure:
+    """Upper and lower cable tensions at each control step with the tension limits (cf. Fig. 4.5)."""
+    fig, axes = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
+    t = sim.t[sim.idx]
+    for ax, sel, name in ((axes[0], rig.upper, "upper"), (axes[1], ~rig.upper, "lower")):
+        for i in np.flatnonzero(sel):
+            ax.step(t, sim.tau[:, i], where="post", lw=0.8, label=f"cable {i + 1}")
+        for lim in (rig.tension_min, rig.tension_max):
+            ax.axhline(lim, color="r", lw=1.0, ls=":")
+        _mark(ax, landing, spans)
+        ax.set_ylabel(f"{name} tension (N)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, ncol=4)
+    axes[1].set_xlabel("time (s)")
+    fig.suptitle(title)
+    fig.tight_layout()
+    return fig
+
+
+def lyapunov_figure(sim: SimResult, chk: ClfCheck, landing: Landing | None, title: str) -> Figure:
+    """The CLF V and V̇ from the controller and on the plant (cf. Fig. 4.6)."""
+    fig, axes = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
+    t = sim.t[sim.idx]
+    axes[0].semilogy(t, np.maximum(sim.V, 1e-16), lw=0.8, label="V (controller, each step)")
+    axes[0].semilogy(t[:len(chk.V0)], np.maximum(chk.V0, 1e-16), lw=0.8, alpha=0.7, label="V (plant)")
+    axes[0].set_ylabel("V")
+    axes[1].plot(t, sim.Vdot, lw=0.8, label="V̇ (controller model)")
+    axes[1].plot(t[:len(chk.Vdot)], chk.Vdot, lw=0.6, alpha=0.7, label="V̇ (plant, interval mean)")
+    axes[1].set_ylabel("V̇")
+    axes[1].set_xlabel("time (s)")
+    for ax in axes:
+        _mark(ax, landing, [])
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle(title)
+    fig.tight_layout()
+    return fig
