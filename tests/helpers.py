@@ -31,11 +31,12 @@ def run_once(tmp_path_factory: Any, stage: str, *overrides: str) -> Path:
 
 
 def one_error_line(proc: subprocess.CompletedProcess[str]) -> str:
-    """The one non-blank stderr line of a failed run, which must not be a traceback."""
-    assert proc.returncode != 0, proc.stdout[-2000:]
+    """The single stderr line ``error: ...`` of a failed run (exit status 2, no traceback), without its prefix."""
+    assert proc.returncode == 2, f"exit status {proc.returncode}:\n{proc.stdout[-2000:]}\n{proc.stderr[-2000:]}"
+    assert "Traceback" not in proc.stderr, proc.stderr
     lines = [line for line in proc.stderr.splitlines() if line.strip()]
-    assert len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr[-3000:]
-    return lines[0]
+    assert len(lines) == 1 and lines[0].startswith("error: "), proc.stderr
+    return lines[0].removeprefix("error: ")
 
 
 def metrics(run_dir: Path, stage: str) -> dict[str, Any]:

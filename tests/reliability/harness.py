@@ -27,6 +27,7 @@ from hydra.core.override_parser.overrides_parser import OverridesParser
 from omegaconf import DictConfig, OmegaConf
 
 from pipeline import config
+from tests.helpers import one_error_line as error_line  # noqa: F401 - re-exported for the reliability tests
 from pipeline.__main__ import user_error
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -204,15 +205,6 @@ def start(*overrides: str, cache_dir: Path, run_dir: Path) -> subprocess.Popen[s
 def ok(proc: subprocess.CompletedProcess[str]) -> subprocess.CompletedProcess[str]:
     assert proc.returncode == 0, f"pipeline failed ({proc.returncode}):\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}"
     return proc
-
-
-def error_line(proc: subprocess.CompletedProcess[str]) -> str:
-    """The single stderr line of a failed run (asserting there is exactly one, and no traceback)."""
-    assert proc.returncode == 2, f"exit status {proc.returncode}:\n{proc.stdout[-2000:]}\n{proc.stderr[-2000:]}"
-    assert "Traceback" not in proc.stderr, proc.stderr
-    lines = [line for line in proc.stderr.splitlines() if line.strip()]
-    assert len(lines) == 1 and lines[0].startswith("error: "), proc.stderr
-    return lines[0].removeprefix("error: ")
 
 
 # --- cache and run directories ----------------------------------------------------------------------

@@ -55,7 +55,7 @@ def test_artifacts(short_run):
 ])
 def test_config_errors_name_the_key(tmp_path, override, key):
     proc = run_pipeline(*SHORT, override, cache_dir=tmp_path / "cache")
-    assert one_error_line(proc).startswith(f"error: {key}:")
+    assert one_error_line(proc).startswith(f"{key}:")
 
 
 @pytest.mark.slow
