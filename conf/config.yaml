@@ -3,6 +3,7 @@ defaults:
   - rig: d0
   - trajectory: periodic
   - controller: es_clf_qp
+  - bound: default
   - landing: drone_1kg
   - sensors: hardware
   - camera: pi_v2

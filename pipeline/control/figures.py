@@ -82,3 +82,21 @@ def lyapunov_figure(sim: SimResult, chk: ClfCheck, landing: Landing | None, titl
     fig.suptitle(title)
     fig.tight_layout()
     return fig
+
+
+def bound_figure(t: np.ndarray, achieved: np.ndarray, t_bound: np.ndarray, least: np.ndarray,
+                 spans: list[list[float]], title: str) -> Figure:
+    """Per DOF: the controller's tracking error beside the least-squares-optimal deviation of the bound (bound.py)."""
+    fig, axes = plt.subplots(3, 2, figsize=(11, 7), sharex=True)
+    for j, ax in enumerate(axes.T.ravel()):
+        ax.plot(t, achieved[:, j] * SHOW[j], lw=0.9, label="controller")
+        ax.plot(t_bound, least[:, j] * SHOW[j], lw=0.9, ls="--", label="least-error trajectory (bound)")
+        _mark(ax, None, spans)
+        ax.set_ylabel(LABELS[j])
+        ax.grid(alpha=0.3)
+    axes[0, 0].legend(fontsize=8)
+    for ax in axes[-1]:
+        ax.set_xlabel("time (s)")
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return fig

@@ -162,6 +162,11 @@ CALIBRATION = Meaning(rules={"data": "str nonempty", "outlier_z": "num >0", "gra
 # --- report: pipeline/schemas/report.py, conf/report/default.yaml ----------------------------------------
 REPORT = Meaning(rules={"dir": "str nonempty", "embed_figures": "bool", "metrics_max_rows": "int >=1"})
 
+# --- bound: pipeline/schemas/bound.py, conf/bound/default.yaml ---------------------------------------------
+BOUND = Meaning(rules={"pad_s": "num >=0", "substeps": "int >=1", "max_iter": "int >=1", "max_intervals": "int >=1",
+                       "yardstick_rmse": "any",
+                       **{f"yardstick_rmse.{d}_{'m' if d in DOFS[:3] else 'deg'}": "num >0" for d in DOFS}})
+
 # --- landing: pipeline/schemas/landing.py (mass 0 = no landing) --------------------------------------------
 LANDING = Meaning(rules={"name": "str", "mass_kg": "num >=0", "time_s": "num >=0", "announced": "bool"})
 
@@ -324,7 +329,7 @@ SENSORS = Meaning(
               lambda g: g["motor"]["deadband_v"] < g["motor"]["supply_voltage_v"]),
     ])
 
-MEANINGS: dict[str, Meaning] = {"calibration": CALIBRATION, "camera": CAMERA, "controller": CONTROLLER,
+MEANINGS: dict[str, Meaning] = {"bound": BOUND, "calibration": CALIBRATION, "camera": CAMERA, "controller": CONTROLLER,
                                 "landing": LANDING, "report": REPORT, "rig": RIG, "s4": S4, "sensors": SENSORS,
                                 "trajectory": TRAJECTORY, "workspace": WORKSPACE}
 

@@ -1,0 +1,18 @@
+# Least tracking error any controller of the configured rate can reach on this reference within the rig's tension
+# limits (pipeline/control/bound.py): a trajectory optimisation over the spans where the reference leaves the
+# wrench-feasible set. Nothing to do where it never does (then the bound is zero).
+defaults:
+  - bound_schema
+  - _self_
+
+pad_s: 0.75          # window = the infeasible spans ± pad (measured: 0.5 and 1.0 give the same optimum on `periodic`)
+substeps: 2          # RK4 steps per control period (the plant integrates every controller.plant_dt_s)
+max_iter: 3000
+max_intervals: 1000  # window × controller.rate_hz above this is skipped with a warning (~100 s at 350 intervals)
+yardstick_rmse:      # Table 4.2, periodic trajectory (the paper's CLF-QP); F* is the factor by which any controller
+  surge_m: 0.0034    #   can beat these in all six DOFs at once
+  sway_m: 0.0034
+  heave_m: 0.0034
+  roll_deg: 1.3704
+  pitch_deg: 1.3650
+  yaw_deg: 0.3387

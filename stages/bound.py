@@ -1,0 +1,105 @@
+"""Bound stage: the least tracking error any controller of the control stage's rate can reach on the reference.
+
+Where the reference leaves the wrench-feasible set (control/metrics.infeasible_reference), solves the
+trajectory optimisation of pipeline/control/bound.py over the padded window, started from the control run,
+and sets the control run's error beside it. Writes bound.parquet (the optimal deviation and tensions), a
+figure, and metrics: S*, F* and the normalised RMSEs of the bound and of the controller (same window share).
+"""
+from __future__ import annotations
+
+import logging
+import time
+
+import numpy as np
+import pandas as pd
+from omegaconf import OmegaConf
+
+from pipeline.control.bound import tracking_bound, window
+from pipeline.control.figures import bound_figure
+from pipeline.control.metrics import DOF_KEYS, infeasible_reference, ranges
+from pipeline.control.plant import PlatformModel
+from pipeline.control.simulate import Landing, Reference, plant_mass
+from pipeline.errors import DataError
+from pipeline.motion.trajectory import Trajectory
+from pipeline.rig.geometry import rig_from_dict
+from pipeline.runner import StageContext, stage
+
+log = logging.getLogger(__name__)
+STATE = ["x", "y", "z", "roll", "pitch", "yaw", "vx", "vy", "vz", "vroll", "vpitch", "vyaw"]
+DESIRED = ["x_d", "y_d", "z_d", "roll_d", "pitch_d", "yaw_d"]
+ERROR = ["e_x", "e_y", "e_z", "e_roll", "e_pitch", "e_yaw"]
+
+
+def _per_dof(values: np.ndarray) -> dict[str, float]:
+    return {k: float(v) for k, v in zip(DOF_KEYS, values)}
+
+
+@stage("bound", reads=("rig", "landing", "bound"), needs=("trajectory", "control"))
+def run(ctx: StageContext) -> dict:
+    bcfg = OmegaConf.to_container(ctx.cfg.bound, resolve=True)
+    lcfg = OmegaConf.to_container(ctx.cfg.landing, resolve=True)
+    rig = rig_from_dict(OmegaConf.to_container(ctx.cfg.rig, resolve=True))  # type: ignore[arg-type]
+    control = ctx.metrics("control")
+    states, steps = ctx.read_table("control", "states"), ctx.read_table("control", "steps")
+    missing = [c for c in (*STATE, *DESIRED, *ERROR, "t") if c not in states.columns]
+    if missing or "t" not in steps.columns:
+        raise DataError(f"{ctx.input('control')}: states/steps tables lack columns {missing or ['t']}; rerun control")
+    landing = Landing(float(lcfg["mass_kg"]), float(lcfg["time_s"]), bool(lcfg["announced"])) \
+        if lcfg["mass_kg"] > 0 else None
+    model = PlatformModel(rig)
+    traj = Trajectory.from_frame(ctx.read_table("trajectory", "trajectory"))
+    home = np.r_[rig.home, 0.0, 0.0, 0.0]
+    ref = Reference(traj.t, traj.pose + home, traj.vel, traj.acc).resample(float(control["plant_dt_s"]))
+    t = states["t"].to_numpy()
+    mask = infeasible_reference(model, ref, plant_mass(rig.mass, ref.t, landing))[:len(t)]
+    period = 1.0 / float(control["rate_hz"])
+    scale = np.array([bcfg["yardstick_rmse"][k] for k in DOF_KEYS], dtype=float)
+    scale[3:] = np.deg2rad(scale[3:])
+    run_time = len(t) * float(control["plant_dt_s"])
+    err = states[ERROR].to_numpy()
+    out = {"controller": control["controller"], "trajectory": control["trajectory"], "rate_hz": control["rate_hz"],
+           "yardstick_rmse": bcfg["yardstick_rmse"],
+           "controller_normalised_rmse": _per_dof(np.sqrt(np.mean(err**2, axis=0)) / scale)}
+    out["controller_sum_sq"] = float(sum(v**2 for v in out["controller_normalised_rmse"].values()))
+    span = window(t, mask, float(bcfg["pad_s"]))
+    if span is None:
+        log.info("[bound] the reference is wrench-feasible throughout: the bound is zero")
+        return {**out, "window_s": None, "sum_sq": 0.0, "factor": None, "skipped": "reference feasible"}
+    t_steps = steps["t"].to_numpy()
+    k0, k1 = np.searchsorted(t_steps, span[0]), np.searchsorted(t_steps, span[1], side="right") - 1
+    n = int(k1 - k0)
+    if n > bcfg["max_intervals"]:
+        log.warning("[bound] window %.2f–%.2f s has %d control periods > bound.max_intervals = %d: skipped",
+                    *span, n, bcfg["max_intervals"])
+        return {**out, "window_s": list(span), "sum_sq": None, "factor": None,
+                "skipped": f"{n} intervals > bound.max_intervals"}
+    nodes = t_steps[k0:k1 + 1]
+    j = np.searchsorted(t, nodes - 1e-9)
+    tau0 = steps[[f"tau_{i + 1}" for i in range(8)]].to_numpy()[k0:k1]
+    log.info("[bound] trajectory optimisation over %.2f–%.2f s (%d periods of %.3g s, IPOPT)", nodes[0], nodes[-1],
+             n, period)
+    start = time.perf_counter()
+    b = tracking_bound(model, nodes, states[DESIRED].to_numpy()[j], plant_mass(rig.mass, nodes[:-1], landing),
+                       period, scale, run_time, states[STATE].to_numpy()[j], tau0, int(bcfg["substeps"]),
+                       int(bcfg["max_iter"]))
+    seconds = time.perf_counter() - start
+    if not b.converged:
+        log.warning("[bound] IPOPT did not converge (%s): the numbers are its last iterate, not a bound", b.status)
+    inside = (t >= nodes[0]) & (t <= nodes[-1])
+    achieved = np.sqrt(np.sum(err[inside] ** 2, axis=0) / len(t)) / scale
+    ctx.table("bound", pd.DataFrame(np.column_stack([nodes, b.deviation, np.vstack([b.tension, b.tension[-1]])]),
+                                    columns=["t", *ERROR, *[f"tau_{i + 1}" for i in range(8)]]))
+    spans = ranges(t, mask, 2.0 * period)
+    ctx.figure("bound", bound_figure(t[inside], err[inside], nodes, b.deviation, spans,
+                                     f"{control['controller']} at {control['rate_hz']:g} Hz vs the least-error "
+                                     f"trajectory within the tension limits (S* = {b.sum_sq:.3g}, F* = {b.factor:.3g})"),
+               "Tracking error of the controller (solid) and the least-error trajectory any controller of this rate "
+               "can follow within the tension limits (dashed), over the window around the wrench-infeasible spans "
+               "(red)")
+    return {**out, "window_s": [float(nodes[0]), float(nodes[-1])], "infeasible_s": spans, "period_s": period,
+            "intervals": n, "seconds": seconds, "converged": b.converged, "status": b.status,
+            "iterations": b.iterations, "sum_sq": b.sum_sq, "factor": b.factor,
+            "bound_normalised_rmse": _per_dof(b.normalised),
+            "controller_window_normalised_rmse": _per_dof(achieved),
+            "controller_window_sum_sq": float(np.sum(achieved**2)),
+            "tenfold_possible": bool(b.sum_sq <= 6.0 / 100.0)}

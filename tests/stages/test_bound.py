@@ -1,0 +1,42 @@
+"""The bound stage through the real CLI: a short reference made unreachable by a raised tension floor."""
+import math
+
+import pandas as pd
+import pytest
+
+from tests.helpers import metrics, one_error_line, run_once, run_pipeline
+
+SHORT = ("stages=[bound]", "trajectory.duration_s=2", "trajectory.ramp_s=0.5", "trajectory.rest_s=0.5",
+         "landing.time_s=1.5", "bound.pad_s=0.1")
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    return run_once(tmp_path_factory, "bound", *SHORT, "rig.tension.min=6")
+
+
+def test_bound_is_below_the_controller_and_consistent(run):
+    m = metrics(run.parent, "bound")
+    assert m["converged"] and m["intervals"] > 10 and m["infeasible_s"]
+    assert 0.0 < m["sum_sq"] <= m["controller_window_sum_sq"]          # the controller's own run is feasible
+    assert m["controller_window_sum_sq"] <= m["controller_sum_sq"] + 1e-12
+    assert m["factor"] == pytest.approx(math.sqrt(6.0 / m["sum_sq"]))
+    assert m["sum_sq"] == pytest.approx(sum(v**2 for v in m["bound_normalised_rmse"].values()))
+    assert m["tenfold_possible"] == (m["sum_sq"] <= 0.06)
+
+
+def test_artifacts(run):
+    table = pd.read_parquet(run / "bound.parquet")
+    assert {"t", "e_yaw", "tau_1", "tau_8"} <= set(table.columns) and len(table) == metrics(run.parent, "bound")["intervals"] + 1
+    assert table[[f"tau_{i}" for i in range(1, 9)]].min().min() >= 6.0 - 1e-6
+    assert (run / "bound.png").stat().st_size > 0
+
+
+def test_reachable_reference_skips_the_optimisation(tmp_path_factory):
+    m = metrics(run_once(tmp_path_factory, "bound_feasible", *SHORT, "landing.mass_kg=0").parent, "bound")
+    assert m["skipped"] == "reference feasible" and m["sum_sq"] == 0.0 and m["window_s"] is None
+
+
+def test_negative_padding_is_one_error_line(tmp_path):
+    line = one_error_line(run_pipeline(*SHORT, "bound.pad_s=-1", cache_dir=tmp_path / "cache"))
+    assert line.startswith("bound.pad_s") and ">= 0" in line
