@@ -1,11 +1,14 @@
 """Fusion stage (seed §4.2–4.3, §8.1): the hardware twin at 1 Hz and 10 Hz updates, and Kalman tension fusion.
 
 Runs the twin of pipeline/sensing/twin.py for the configured (update_hz, feedback) and, on the same noise
-draw, the seed's two tests (1 Hz and 10 Hz, PID on the low-passed load cell) and both with the fused
-feedback; with ``sensors.ablation`` also without the motor feed-forward, with the PID integral reset at
-every update, and with the other reading of Fig. 4.11's noise unit. Writes twin.parquet (the configured
-run), runs.csv, fusion.mcap (true / measured / fused tensions and poses), Fig. 4.13/4.15-style figures and
-the estimator comparison; metrics.json holds the configured run at the top level and every run under ``runs``.
+draw, the seed's two tests (1 Hz and 10 Hz, PID on the low-passed load cell), both with the fused feedback,
+and 10 Hz with the true tension as feedback (the oracle: what any estimator could at best reach). With
+``sensors.ablation`` also the loop regimes of ``sensors.regimes`` (desired-tension source and PID tightness:
+where the seed's "10 Hz tracks worse" appears), no motor feed-forward, the PID integral reset at every
+update, and the other reading of Fig. 4.11's noise unit. Writes twin.parquet (the configured run),
+runs.csv, fusion.mcap (true / measured / fused tensions and poses), Fig. 4.13/4.15-style figures, the
+estimator comparison and the mechanism figure; metrics.json holds the configured run at the top level and
+every run under ``runs``.
 """
 from __future__ import annotations
 
@@ -32,7 +35,8 @@ from pipeline.runner import StageContext, stage
 from pipeline.sensing import evaluate as ev
 from pipeline.sensing.cable import stiffness
 from pipeline.sensing.desired import DesiredTensions, TwinFeedback, model_profile
-from pipeline.sensing.figures import estimators_figure, feedback_figure, states_figure, tensions_figure
+from pipeline.sensing.figures import (estimators_figure, feedback_figure, mechanism_figure, states_figure,
+                                      tensions_figure)
 from pipeline.sensing.loadcell_model import LoadCellArray, noise_grams
 from pipeline.sensing.motor import RPM, GearMotor
 from pipeline.sensing.twin import (CableModel, Dropouts, FusionTuning, PidTuning, TwinDynamics, TwinParams,
@@ -40,9 +44,11 @@ from pipeline.sensing.twin import (CableModel, Dropouts, FusionTuning, PidTuning
 
 log = logging.getLogger(__name__)
 ESTIMATORS = ("loadcell", "lowpass", "encoder", "complementary", "kalman_per_cable", "kalman_joint")
-COMPARE = ((1.0, "loadcell"), (10.0, "loadcell"), (10.0, "fused"), (1.0, "fused"))
+COMPARE = ((1.0, "loadcell"), (10.0, "loadcell"), (10.0, "fused"), (1.0, "fused"), (10.0, "oracle"))
+REGIME_RUNS = ((1.0, "loadcell"), (10.0, "loadcell"), (10.0, "fused"), (10.0, "oracle"))  # per regime (ablation)
 MCAP_RATE_HZ = 20.0
-PAPER_TRACKING = {1.0: {"lower": 1.93, "upper": 1.62}, 10.0: {"lower": 2.90, "upper": 1.67}}  # §4.2.4
+PAPER_TRACKING = {1.0: {"lower": 1.93, "upper": 1.62}, 10.0: {"lower": 2.90, "upper": 1.67}}  # §4.2.4, RMSE (N)
+PAPER_NRMSE = {1.0: {"lower": 12.40, "upper": 15.44}, 10.0: {"lower": 28.09, "upper": 23.60}}   # §4.2.4, NRMSE (%)
 
 
 # --- inputs -------------------------------------------------------------------------------------------
@@ -149,6 +155,8 @@ def _score(res: TwinResult, params: TwinParams, rig: Rig) -> dict[str, Any]:
                 "ki_v_per_n_s": np.asarray(res.gains.ki, dtype=float).tolist(), "loop_delay_s": res.loop_delay},
         "fk_failures": res.fk_failures, "qp_failures": res.qp_failures,
         "tension_range_n": [float(np.min(res.tension)), float(np.max(res.tension))],
+        "desired_range_n": {g: float(np.ptp(res.desired[:, cols])) for g, cols in (("lower", ~rig.upper),
+                                                                                    ("upper", rig.upper))},
     }
 
 
@@ -159,6 +167,25 @@ def _ratio(a: dict[str, float], b: dict[str, float]) -> dict[str, float | None]:
 def _overall(s: dict[str, float]) -> float:
     """RMSE over all eight cables from the two group RMSEs (4 cables each)."""
     return math.sqrt(0.5 * (s["lower"] ** 2 + s["upper"] ** 2))
+
+
+def _reduction(raw: dict[str, float], other: dict[str, float]) -> dict[str, float]:
+    """Per cent by which ``other`` tracks better than ``raw``, per group and over all cables."""
+    out = {k: 100.0 * (1.0 - other[k] / raw[k]) for k in ("lower", "upper")}
+    out["all"] = 100.0 * (1.0 - _overall(other) / _overall(raw))
+    return out
+
+
+def _mechanism(scores: dict[str, dict[str, Any]], prefix: str) -> dict[str, Any]:
+    """One desired source's 10 Hz / 1 Hz tracking ratio (load cell) and what fused and oracle feedback cut."""
+    track = {n: scores[f"{prefix}{n}"]["tracking_rmse_n"] for n in ("hz1_loadcell", "hz10_loadcell", "hz10_fused",
+                                                                    "hz10_oracle")}
+    ratio = _ratio(track["hz10_loadcell"], track["hz1_loadcell"])
+    return {"ratio_10hz_over_1hz": ratio, "10hz_worse": bool(all(v is not None and v > 1 for v in ratio.values())),
+            "tracking_rmse_n": track,
+            "desired_range_n": {n: scores[f"{prefix}{n}"]["desired_range_n"] for n in ("hz1_loadcell", "hz10_loadcell")},
+            "fused_reduction_pct": _reduction(track["hz10_loadcell"], track["hz10_fused"]),
+            "oracle_reduction_pct": _reduction(track["hz10_loadcell"], track["hz10_oracle"])}
 
 
 # --- artifacts ----------------------------------------------------------------------------------------
@@ -214,11 +241,17 @@ def run(ctx: StageContext) -> dict:
     base = _twin_params(scfg, rig_cfg)  # type: ignore[arg-type]
     _check_stiffness(base, cable_lengths(rig, ref[:, :3], rotation_rpy(ref[:, 3:6])))
 
-    desired = _desired_source(scfg["desired_source"], ccfg, rig, model, traj.t, ref)  # type: ignore[arg-type]
     primary = (float(scfg["update_hz"]), scfg["feedback"])
     plan: dict[str, TwinParams] = {f"hz{hz:g}_{fb}": replace(base, update_hz=hz, feedback=fb)
                                    for hz, fb in (*COMPARE, primary)}
     cells = {"kgf": loadcells}
+    regimes = scfg["regimes"] if scfg["ablation"] else []
+    source: dict[str, str] = {}          # runs of a regime; every other run uses sensors.desired_source
+    for r in regimes:
+        for hz, fb in REGIME_RUNS:
+            name = f"{r['name']}_hz{hz:g}_{fb}"
+            plan[name] = replace(base, update_hz=hz, feedback=fb, pid=replace(base.pid, tau_c_factor=r["tau_c_factor"]))
+            source[name] = r["desired_source"]
     if scfg["ablation"]:
         for hz in (1.0, 10.0):
             plan[f"hz{hz:g}_loadcell_no_feedforward"] = replace(base, update_hz=hz, feedback="loadcell",
@@ -229,40 +262,54 @@ def run(ctx: StageContext) -> dict:
         cells = {scfg["loadcell"]["noise_unit"]: loadcells,
                  other: replace(loadcells, noise_g=noise_grams(scfg["loadcell"]["noise_sigma"], other))}
         plan[f"hz10_loadcell_noise_{other}"] = replace(base, update_hz=10.0, feedback="loadcell")
+    source = {name: source.get(name, scfg["desired_source"]) for name in plan}
+    desired = {src: _desired_source(src, ccfg, rig, model, traj.t, ref)  # type: ignore[arg-type]
+               for src in sorted(set(source.values()))}
     dyn = TwinDynamics(rig, model, base.motor, base.cable, base.sim_dt, int(round(base.tick / base.sim_dt)))
     runs: dict[str, TwinResult] = {}
     for name in ctx.progress(list(plan), "twin runs"):
         p = plan[name]
         cell = cells[name.rsplit("_", 1)[-1]] if "_noise_" in name else loadcells
-        runs[name] = simulate_twin(rig, model, desired(p.update_hz), cell, p, traj.t, ref,
+        runs[name] = simulate_twin(rig, model, desired[source[name]](p.update_hz), cell, p, traj.t, ref,
                                    ctx.rng(scfg["seed"]), dyn)
         if not runs[name].completed:
             log.warning("[fusion] run %s stopped at t = %.3f s (state non-finite or outside the frame)", name,
                         runs[name].stop_time)
-    scores = {name: _score(res, plan[name], rig) for name, res in runs.items()}
+    scores = {name: {**_score(res, plan[name], rig), "desired_source": source[name],
+                     "pid_tau_c_factor": plan[name].pid.tau_c_factor} for name, res in runs.items()}
     pname = f"hz{primary[0]:g}_{primary[1]}"
     if not runs[pname].completed:
         raise StageError(f"fusion: twin state (run {pname}) non-finite or outside the frame at "
                          f"t = {runs[pname].stop_time:.3f} s")
 
-    raw1, raw10, fused10 = (scores[n]["tracking_rmse_n"] for n in ("hz1_loadcell", "hz10_loadcell", "hz10_fused"))
-    order = _ratio(raw10, raw1)
-    reduction = {k: 100.0 * (1.0 - fused10[k] / raw10[k]) for k in ("lower", "upper")}
-    reduction["all"] = 100.0 * (1.0 - _overall(fused10) / _overall(raw10))
+    mech = _mechanism(scores, "")
+    order, track = mech["ratio_10hz_over_1hz"], mech["tracking_rmse_n"]
     kal = {f"hz{hz:g}": scores[f"hz{hz:g}_loadcell"]["kalman_over_best_single"] for hz in (1.0, 10.0)}
     metrics: dict[str, Any] = {
         **scores[pname], "trajectory": traj_name, "desired_source": scfg["desired_source"],
         "fusion_filter": base.fusion.mode, "noise_unit": scfg["loadcell"]["noise_unit"],
-        "paper_finding_10hz_worse": {"ratio_10hz_over_1hz": order,
-                                     "reproduced": bool(all(v is not None and v > 1 for v in order.values())),
+        "paper_finding_10hz_worse": {"ratio_10hz_over_1hz": order, "reproduced": mech["10hz_worse"],
                                      "paper_ratio": _ratio(PAPER_TRACKING[10.0], PAPER_TRACKING[1.0])},
-        "raw_vs_fused_10hz": {"raw_tracking_rmse_n": raw10, "fused_tracking_rmse_n": fused10,
-                              "reduction_pct": reduction, "target_met": bool(reduction["all"] >= 30.0)},
+        "raw_vs_fused_10hz": {"raw_tracking_rmse_n": track["hz10_loadcell"],
+                              "fused_tracking_rmse_n": track["hz10_fused"],
+                              "oracle_tracking_rmse_n": track["hz10_oracle"],
+                              "reduction_pct": mech["fused_reduction_pct"],
+                              "oracle_reduction_pct": mech["oracle_reduction_pct"],
+                              "target_met": bool(mech["fused_reduction_pct"]["all"] >= 30.0),
+                              "target_reachable": bool(mech["oracle_reduction_pct"]["all"] >= 30.0)},
+        "nrmse_range_n": {"paper_implied": {f"hz{hz:g}": {g: PAPER_TRACKING[hz][g] / (PAPER_NRMSE[hz][g] / 100.0)
+                                                         for g in ("lower", "upper")} for hz in (1.0, 10.0)},
+                          "ours_desired": {f"hz{hz:g}": scores[f"hz{hz:g}_loadcell"]["desired_range_n"]
+                                           for hz in (1.0, 10.0)}},
         "kalman_target": {"ratio_to_best_single": kal, "target": 0.6,
                           "met": bool(all(v is not None and v <= 0.6 for v in kal.values()))},
         "runs": scores,
     }
     if scfg["ablation"]:
+        metrics["mechanism"] = {"configured": {"desired_source": scfg["desired_source"],
+                                               "tau_c_factor": base.pid.tau_c_factor, **mech},
+                                **{r["name"]: {"desired_source": r["desired_source"], "tau_c_factor": r["tau_c_factor"],
+                                               **_mechanism(scores, f"{r['name']}_")} for r in regimes}}
         metrics["noise_unit_consequence"] = {
             unit: {k: scores[n]["tension_rmse_n"][k] for k in ("loadcell", "kalman")}
             for unit, n in ((scfg["loadcell"]["noise_unit"], "hz10_loadcell"), (other, f"hz10_loadcell_noise_{other}"))}
@@ -283,5 +330,10 @@ def run(ctx: StageContext) -> dict:
     ctx.figure("fusion_feedback", feedback_figure(runs, scores, rig, PAPER_TRACKING), "PID feedback on the raw "
                "(low-passed) load cell vs on the Kalman estimate; tracking RMSE beside the seed's measured values "
                "(§4.2.4)")
+    if "mechanism" in metrics:
+        ctx.figure("fusion_mechanism", mechanism_figure(metrics["mechanism"], PAPER_TRACKING), "Why 10 Hz updates "
+                   "track worse than 1 Hz: load-cell tracking RMSE at both rates for the desired tensions of the "
+                   "loop regimes of sensors.regimes (desired-tension source, PID tightness), with what "
+                   "fused and true-tension (oracle) feedback leave at 10 Hz; right: the seed's measurements")
     _mcap(ctx, runs[pname], fused_name)
     return _clean(metrics)

@@ -7,9 +7,10 @@ defaults:
 name: hardware
 update_hz: 10.0          # desired-tension update rate (contract key; the seed tested 1 Hz and 10 Hz — both always run)
 feedback: loadcell       # PID feedback (contract key): loadcell = the paper's low-passed load cell | fused = Kalman estimate
+                         #   | oracle = the true tension (the ceiling any estimator can reach; always run at 10 Hz)
 desired_source: model    # model: the CLF-QP of the `controller` group drives the rigid model along the trajectory and its
-                         #   tension profile is sent to the hardware (the seed's procedure) | twin: the CLF-QP is stepped on
-                         #   the twin's own state at update_hz (§8.1 real-time feedback)
+                         #   tension profile is sent to the hardware | twin: the CLF-QP is stepped on the twin's own
+                         #   state at update_hz (closed loop; §8.1 real-time feedback)
 feedforward: kinematic   # kinematic: each motor also gets the winch speed of the reference's IK cable-length rate as a
                          #   voltage feed-forward | none: PID on tension only, exactly Fig. 4.12a. With stiff cables a pure
                          #   tension loop hardly moves the platform (its pose lives in the soft directions of dτ/dL_u, ~50×
@@ -17,7 +18,8 @@ feedforward: kinematic   # kinematic: each motor also gets the winch speed of th
 loop_hz: 100.0           # Teensy PID loop, encoder read and filter rate (assumed)
 sim_dt_s: 0.0005         # RK4 step of platform + cables + motors
 seed: 0                  # sensor noise, drop-outs, homing and stiffness errors (the same draw in every run)
-ablation: true           # also run: no feed-forward, PID integral reset at each update, the other noise unit (~5 runs more)
+ablation: true           # also run the regimes below, no feed-forward, the PID integral reset at each update, the
+                         #   other noise unit (~13 runs more)
 
 motor:                   # Pololu 37D 150:1 24 V gearmotor with 64 CPR encoder (#4687/4697), 37D datasheet rev 1.2
   stall_torque_nm: 4.81  # 49 kg·cm: the datasheet's 12 V 150:1 extrapolated stall; "the 24 V versions offer approximately
@@ -51,7 +53,8 @@ loadcell:
 pid:
   mode: simc             # simc: gains from the loop delay (Skogestad's SIMC rule, pid.py) — the delay depends on the
                          #   feedback, so each feedback gets the gains it can afford | fixed: kp, ki, kd below
-  tau_c_factor: 1.0      # SIMC closed-loop time constant τ_c = factor × delay (1 = "tight")
+  tau_c_factor: 1.0      # SIMC closed-loop time constant τ_c = factor × delay (1 = "tight": settles within ~1 s on the
+                         #   load cell, as the seed says its PID did at 1 Hz)
   kp: 0.15               # fixed mode: V/N
   ki: 0.3                # fixed mode: V/(N·s)
   kd: 0.0                # fixed mode: V·s/N
@@ -73,3 +76,14 @@ dropouts:                # radio faults on the load-cell packets; the filters co
   encoder_loss: 0.0      # per tick
   outage_start_s: 6.0    # every packet sampled in [start, start + outage) is lost
   outage_s: 0.5
+
+# Loop regimes run beside the configured one when `ablation` is on: each runs the seed's two tests (1 Hz, 10 Hz, PID on
+# the load cell) and 10 Hz with fused and with true-tension (oracle) feedback. They show where the seed's "10 Hz tracks
+# worse than 1 Hz" appears (metrics `mechanism`, figure fusion_mechanism).
+regimes:
+  - name: closed_loop            # the CLF-QP (100 Hz gains) stepped on the twin's state at 1 or 10 Hz, a PID slower than the
+    desired_source: twin         #   update (factor 4: settles in ~3 s); its desired tensions swing between the limits
+    tau_c_factor: 4.0
+  - name: pid_past_margin        # the open-loop profile with a PID tuned tighter than its delay allows (factor 0.5)
+    desired_source: model
+    tau_c_factor: 0.5

@@ -6,6 +6,7 @@ tools: ``sensors.update_hz`` (desired-tension update rate, 1 or 10 Hz in the see
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 from omegaconf import DictConfig
@@ -84,6 +85,15 @@ class Dropouts:
 
 
 @dataclass
+class Regime:
+    """A loop regime run beside the configured one (ablation): where does 10 Hz track worse than 1 Hz?"""
+
+    name: str = ""
+    desired_source: str = "model"
+    tau_c_factor: float = 1.0
+
+
+@dataclass
 class Schema:
     name: str = "hardware"
     update_hz: float = 10.0
@@ -100,6 +110,7 @@ class Schema:
     pid: Pid = field(default_factory=Pid)
     fusion: Fusion = field(default_factory=Fusion)
     dropouts: Dropouts = field(default_factory=Dropouts)
+    regimes: list[Regime] = field(default_factory=list)
 
 
 def _one_of(cfg: DictConfig, key: str, options: tuple[str, ...]) -> None:
@@ -161,6 +172,14 @@ def validate(cfg: DictConfig) -> None:
             f"must be below sensors.motor.supply_voltage_v ({cfg.motor.supply_voltage_v}); got {cfg.motor.deadband_v}")
     require(cfg.loadcell.latency_s < 1.0, "sensors.loadcell.latency_s",
             f"must be below 1 s (the radio latency, not a gap); got {cfg.loadcell.latency_s}")
+    names = [r.name for r in cfg.regimes]
+    for i, r in enumerate(cfg.regimes):
+        key = f"sensors.regimes[{i}]"
+        require(bool(r.name) and names.count(r.name) == 1, f"{key}.name", f"must be a unique, non-empty name; got {r.name!r}")
+        require(r.desired_source in SOURCES, f"{key}.desired_source",
+                f"must be one of {', '.join(SOURCES)}; got {r.desired_source!r}")
+        require(math.isfinite(r.tau_c_factor) and r.tau_c_factor > 0, f"{key}.tau_c_factor",
+                f"must be > 0; got {r.tau_c_factor!r}")
     sigma = list(cfg.loadcell.noise_sigma)
     require(len(sigma) == 8, "sensors.loadcell.noise_sigma", f"needs one value per cable (8); got {len(sigma)}")
     for i, v in enumerate(sigma):

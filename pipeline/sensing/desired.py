@@ -2,7 +2,7 @@
 
 ``model``: the CLF-QP drives the rigid-body model along the reference (control/simulate.py, the same
 code as the control stage); its tension profile is what the hardware is sent, sampled at the update
-rate — the seed's procedure: its hardware had no online state estimate, only motion capture afterwards.
+rate (open loop: the seed's hardware measured its state by motion capture, for evaluation).
 ``twin``: the CLF-QP is stepped at the update rate on the twin's own (true) platform state — the
 real-time feedback the seed's future work (§8.1) asks for.
 """

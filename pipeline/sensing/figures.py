@@ -100,16 +100,45 @@ def feedback_figure(runs: dict[str, TwinResult], scores: dict[str, dict[str, Any
     for hz in (1.0, 10.0):
         for group in ("lower", "upper"):
             labels.append(f"{hz:g} Hz {group}")
-            ours.append([scores[f"hz{hz:g}_{fb}"]["tracking_rmse_n"][group] for fb in ("loadcell", "fused")])
+            ours.append([scores[f"hz{hz:g}_{fb}"]["tracking_rmse_n"][group] if f"hz{hz:g}_{fb}" in scores else np.nan
+                         for fb in ("loadcell", "fused", "oracle")])
             paper.append(paper_tracking[hz][group])
     x = np.arange(len(labels))
     ours_arr = np.array(ours, dtype=float)
-    ax1.bar(x - 0.27, paper, 0.27, color="tab:orange", label="seed (measured)")
-    ax1.bar(x, ours_arr[:, 0], 0.27, color="tab:gray", label="twin, load-cell feedback")
-    ax1.bar(x + 0.27, ours_arr[:, 1], 0.27, color="tab:blue", label="twin, fused feedback")
+    w = 0.2
+    ax1.bar(x - 1.5 * w, paper, w, color="tab:orange", label="seed (measured)")
+    for i, (name, color) in enumerate((("load-cell", "tab:gray"), ("fused", "tab:blue"), ("oracle (true)", "k"))):
+        ax1.bar(x + (i - 0.5) * w, ours_arr[:, i], w, color=color, label=f"twin, {name} feedback")
     ax1.set_xticks(x, labels, fontsize=7)
     ax1.set_ylabel("tension tracking RMSE (N)")
     ax1.legend(fontsize=7)
     ax1.grid(alpha=0.3, axis="y")
+    fig.tight_layout()
+    return fig
+
+
+def mechanism_figure(mechanism: dict[str, dict[str, Any]], paper_tracking: dict[float, dict[str, float]]) -> Figure:
+    """Per loop regime: load-cell tracking RMSE at 1 Hz and 10 Hz (is 10 Hz worse?) and what fused and oracle
+    feedback leave at 10 Hz, beside the seed's measured values (§4.2.4)."""
+    fig, axes = plt.subplots(1, len(mechanism) + 1, figsize=(4.2 * (len(mechanism) + 1), 4), sharey=True)
+    runs = (("hz1_loadcell", "1 Hz, load cell", "tab:green"), ("hz10_loadcell", "10 Hz, load cell", "tab:red"),
+            ("hz10_fused", "10 Hz, fused", "tab:blue"), ("hz10_oracle", "10 Hz, oracle", "k"))
+    x, w = np.arange(2), 0.2
+    for ax, (regime, m) in zip(axes, mechanism.items()):
+        for i, (run, label, color) in enumerate(runs):
+            ax.bar(x + (i - 1.5) * w, [m["tracking_rmse_n"][run][g] for g in ("lower", "upper")], w, color=color,
+                   label=label)
+        r = m["ratio_10hz_over_1hz"]
+        ax.set_title(f"{regime} ({m['desired_source']}, τ_c = {m['tau_c_factor']:g} θ)\n10 Hz / 1 Hz = "
+                     f"{r['lower']:.2f} / {r['upper']:.2f} (lower / upper)", fontsize=8)
+    for i, hz in enumerate((1.0, 10.0)):
+        axes[-1].bar(x + (i - 0.5) * w, [paper_tracking[hz][g] for g in ("lower", "upper")], w,
+                     color=("tab:green", "tab:red")[i], label=f"seed {hz:g} Hz")
+    axes[-1].set_title("seed, measured (§4.2.4)", fontsize=8)
+    for ax in axes:
+        ax.set_xticks(x, ["lower cables", "upper cables"], fontsize=8)
+        ax.grid(alpha=0.3, axis="y")
+        ax.legend(fontsize=7)
+    axes[0].set_ylabel("tension tracking RMSE (N)")
     fig.tight_layout()
     return fig

@@ -14,10 +14,11 @@ Discrete part, every control tick (1/``loop_hz``), in the order of Fig. 4.12:
    ``latency_s`` later over the radio, unless dropped (loss, outage) or carrying NaN values;
 3. estimators: load cell held (ZOH), the paper's low-pass on the samples, encoder alone, the
    complementary filter and the Kalman filters (per cable and joint) — all on the same samples;
-4. every 1/``update_hz`` the CLF-QP (the control package's controller, unchanged) gives the desired
-   tensions from the platform state (the seed's hardware had motion capture: the true state is used);
-5. per motor PID on (desired − feedback), feedback the low-passed load cell (``loadcell``) or the
-   Kalman estimate (``fused``); the voltage is held over the tick.
+4. every 1/``update_hz`` the desired tensions are updated (desired.py: the CLF-QP stepped on the twin's
+   state, or a model run's profile);
+5. per motor PID on (desired − feedback), feedback the low-passed load cell (``loadcell``), the
+   Kalman estimate (``fused``) or the true tension (``oracle``: the ceiling of any estimator); the
+   voltage is held over the tick.
 """
 from __future__ import annotations
 
@@ -42,7 +43,7 @@ from pipeline.sensing.pid import Pid, PidGains, simc_pi
 
 log = logging.getLogger(__name__)
 
-FEEDBACKS = ("loadcell", "fused")
+FEEDBACKS = ("loadcell", "fused", "oracle")
 PID_MODES = ("simc", "fixed")
 FILTERS = ("per_cable", "joint")
 FEEDFORWARDS = ("kinematic", "none")
@@ -371,7 +372,7 @@ def simulate_twin(rig: Rig, model: PlatformModel, desired: DesiredTensions, load
         tau_kc, nis, dof = kf_cable.step(z_enc, z_lc)
         tau_kj, nis_j[k], dof_j[k] = kf_joint.step(z_enc, z_lc, bias_map(est.pose, lu_enc))
         fused = tau_kc if p.fusion.mode == "per_cable" else tau_kj
-        feedback = lpf.y if p.feedback == "loadcell" else fused
+        feedback = {"loadcell": lpf.y, "fused": fused, "oracle": tau_true}[p.feedback]
         # 4. desired tensions at the update rate
         if k % update_every == 0 and k > 0:
             tau_d = desired(t[k], z[:12], R_ref[k])

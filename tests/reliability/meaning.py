@@ -302,7 +302,7 @@ SENSORS = Meaning(
     rules={
         "name": "str nonempty", "update_hz": "num >0", "feedback": "str choice=loadcell|fused",
         "desired_source": "str choice=model|twin", "feedforward": "str choice=kinematic|none", "loop_hz": "num >0",
-        "sim_dt_s": "num >0", "seed": "int", "ablation": "bool",
+        "sim_dt_s": "num >0", "seed": "int", "ablation": "bool", "regimes": "any",
         "motor": "any", **{f"motor.{k}": "num >0" for k in _MOTOR}, "motor.deadband_v": "num >=0",
         "cable": "any", **{f"cable.{k}": "num >=0" for k in ("series_compliance_m_per_n", "damping_n_s_per_m",
                                                              "homing_error_m", "stiffness_error")},

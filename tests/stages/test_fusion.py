@@ -78,3 +78,28 @@ def test_paper_rows_resolve(short_run):
     used, skipped = comparisons(rows, m)
     assert len(used) == 10 and skipped == 10          # the 10 Hz rows apply to this run, the 1 Hz rows do not
     assert all(c.status != "not computed" for c in used), [c.row.item for c in used if c.status == "not computed"]
+
+
+@pytest.fixture(scope="module")
+def regimes_run(tmp_path_factory):
+    return run_once(tmp_path_factory, "fusion_regimes", *SHORT[:-1], "sensors.ablation=true").parent / "fusion"
+
+
+@pytest.mark.slow
+def test_regimes_and_oracle(regimes_run):
+    m = metrics(regimes_run.parent, "fusion")
+    assert set(m["mechanism"]) == {"configured", "closed_loop", "pid_past_margin"}
+    run = m["runs"]["closed_loop_hz10_oracle"]
+    assert run["desired_source"] == "twin" and run["pid_tau_c_factor"] == 4.0 and run["feedback"] == "oracle"
+    for regime in m["mechanism"].values():
+        assert set(regime["tracking_rmse_n"]) == {"hz1_loadcell", "hz10_loadcell", "hz10_fused", "hz10_oracle"}
+    cfg = m["mechanism"]["configured"]
+    assert abs(cfg["fused_reduction_pct"]["all"] - cfg["oracle_reduction_pct"]["all"]) < 15.0   # fusion ≈ perfect sensing
+    assert m["raw_vs_fused_10hz"]["target_reachable"] == (m["raw_vs_fused_10hz"]["oracle_reduction_pct"]["all"] >= 30)
+    assert (regimes_run / "fusion_mechanism.png").stat().st_size > 0
+
+
+def test_unknown_regime_source_is_one_error_line(tmp_path):
+    proc = run_pipeline(*SHORT, "sensors.regimes=[{name: a, desired_source: camera, tau_c_factor: 1.0}]",
+                        cache_dir=tmp_path / "cache")
+    assert one_error_line(proc).startswith("sensors.regimes[0].desired_source:")
