@@ -48,6 +48,10 @@ def app(cfg: DictConfig) -> None:
         (run_dir / "error.txt").write_text(f"{message}\n")
         log.error("job failed: %s", message)
         return
+    except Exception as exc:
+        if _interrupted(exc):  # Ctrl-C inside a C extension (CasADi's SWIG layer) arrives wrapped in a SystemError
+            raise KeyboardInterrupt from exc
+        raise
     log.info("run directory: %s", run_dir)
     report = run_dir / "report" / "index.html"
     if report.exists():
@@ -70,6 +74,17 @@ def user_error(exc: BaseException) -> str | None:
     else:
         return None
     return re.sub(r"\s*\n\s*", " ", text.strip())
+
+
+def _interrupted(exc: BaseException | None) -> bool:
+    """Whether a KeyboardInterrupt is in the cause chain of ``exc``."""
+    seen: list[BaseException] = []
+    while exc is not None and exc not in seen:
+        if isinstance(exc, KeyboardInterrupt):
+            return True
+        seen.append(exc)
+        exc = exc.__cause__ or exc.__context__
+    return False
 
 
 def one_line(exc: BaseException) -> str:

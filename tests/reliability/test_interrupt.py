@@ -166,3 +166,17 @@ def test_keyboard_interrupt_is_one_line(tmp_path):
     assert proc.returncode == 130, err
     assert lines == ["error: interrupted; completed stages stay cached, rerun to continue"], err
     assert harness.entries(cache, stage) == [] and harness.scratch(cache) == []
+
+
+def test_interrupt_wrapped_by_a_c_extension_is_recognised():
+    """CasADi's SWIG layer turns a Ctrl-C into SystemError("... returned a result with an exception set")."""
+    from pipeline.__main__ import _interrupted
+
+    try:
+        try:
+            raise KeyboardInterrupt
+        except KeyboardInterrupt as inner:
+            raise SystemError("<function DM.__array__> returned a result with an exception set") from inner
+    except SystemError as wrapped:
+        assert _interrupted(wrapped)
+    assert not _interrupted(ValueError("a bug"))
