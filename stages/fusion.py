@@ -177,7 +177,7 @@ def _reduction(raw: dict[str, float], other: dict[str, float]) -> dict[str, floa
 
 
 def _mechanism(scores: dict[str, dict[str, Any]], prefix: str) -> dict[str, Any]:
-    """One desired source's 10 Hz / 1 Hz tracking ratio (load cell) and what fused and oracle feedback cut."""
+    """One regime's 10 Hz / 1 Hz tracking ratio (load cell) and what fused and oracle feedback cut at 10 Hz."""
     track = {n: scores[f"{prefix}{n}"]["tracking_rmse_n"] for n in ("hz1_loadcell", "hz10_loadcell", "hz10_fused",
                                                                     "hz10_oracle")}
     ratio = _ratio(track["hz10_loadcell"], track["hz1_loadcell"])
@@ -329,7 +329,7 @@ def run(ctx: StageContext) -> dict:
                "complementary and Kalman filters (seed §4.3 proposal); RMSE per run")
     ctx.figure("fusion_feedback", feedback_figure(runs, scores, rig, PAPER_TRACKING), "PID feedback on the raw "
                "(low-passed) load cell vs on the Kalman estimate; tracking RMSE beside the seed's measured values "
-               "(§4.2.4)")
+               "(§4.2.4) and the true-tension (oracle) feedback no estimator can beat")
     if "mechanism" in metrics:
         ctx.figure("fusion_mechanism", mechanism_figure(metrics["mechanism"], PAPER_TRACKING), "Why 10 Hz updates "
                    "track worse than 1 Hz: load-cell tracking RMSE at both rates for the desired tensions of the "

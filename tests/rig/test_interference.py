@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 import numpy as np
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
@@ -24,14 +24,16 @@ def brute_segment_distance(p1: np.ndarray, q1: np.ndarray, p2: np.ndarray, q2: n
 
 @settings(max_examples=200, deadline=None)
 @given(points)
+@example(np.array([[7.9e-184, 1.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]]))  # two point segments
 def test_segment_distance_matches_brute_force(x: np.ndarray) -> None:
     p1, q1, p2, q2 = x
     d = segment_distance(p1, q1, p2, q2)
     brute = brute_segment_distance(p1, q1, p2, q2)
     assert d <= brute + 1e-12
     assert brute - d <= 2.0 * 2.0 / 800 + 1e-9      # grid resolution of the brute force
-    assert line_distance(p1, (q1 - p1) / max(np.linalg.norm(q1 - p1), 1e-300),
-                         p2, (q2 - p2) / max(np.linalg.norm(q2 - p2), 1e-300)) <= d + 1e-9
+    n1, n2 = np.linalg.norm(q1 - p1), np.linalg.norm(q2 - p2)
+    if min(n1, n2) > 1e-6:                           # a line through a (near-)point segment is not defined
+        assert line_distance(p1, (q1 - p1) / n1, p2, (q2 - p2) / n2) <= d + 1e-9
 
 
 def test_segment_distance_special_cases() -> None:
