@@ -68,6 +68,9 @@ def run(ctx: StageContext) -> dict:
     t_steps = steps["t"].to_numpy()
     k0, k1 = np.searchsorted(t_steps, span[0]), np.searchsorted(t_steps, span[1], side="right") - 1
     n = int(k1 - k0)
+    if n < 1:
+        log.warning("[bound] the infeasible window %.2f–%.2f s holds no whole control period: skipped", *span)
+        return {**out, "window_s": list(span), "sum_sq": None, "factor": None, "skipped": "window < one period"}
     if n > bcfg["max_intervals"]:
         log.warning("[bound] window %.2f–%.2f s has %d control periods > bound.max_intervals = %d: skipped",
                     *span, n, bcfg["max_intervals"])
@@ -102,4 +105,4 @@ def run(ctx: StageContext) -> dict:
             "bound_normalised_rmse": _per_dof(b.normalised),
             "controller_window_normalised_rmse": _per_dof(achieved),
             "controller_window_sum_sq": float(np.sum(achieved**2)),
-            "tenfold_possible": bool(b.sum_sq <= 6.0 / 100.0)}
+            "tenfold_possible": bool(b.sum_sq <= 6.0 / 100.0) if b.converged else None}
