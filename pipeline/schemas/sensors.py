@@ -2,7 +2,7 @@
 
 The meaning and source of every key is documented in conf/sensors/hardware.yaml. Contract keys used by other
 tools: ``sensors.update_hz`` (desired-tension update rate, 1 or 10 Hz in the seed) and ``sensors.feedback``
-(``loadcell`` | ``fused``).
+(``loadcell`` | ``fused`` | ``oracle``, the true tension: the ceiling of any estimator).
 """
 from __future__ import annotations
 
