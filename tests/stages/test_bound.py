@@ -40,3 +40,15 @@ def test_reachable_reference_skips_the_optimisation(tmp_path_factory):
 def test_negative_padding_is_one_error_line(tmp_path):
     line = one_error_line(run_pipeline(*SHORT, "bound.pad_s=-1", cache_dir=tmp_path / "cache"))
     assert line.startswith("bound.pad_s") and ">= 0" in line
+
+
+def test_unconverged_or_oversized_is_said_not_hidden(tmp_path):
+    cache = tmp_path / "cache"
+    proc = run_pipeline(*SHORT, "rig.tension.min=6", "bound.max_iter=1", cache_dir=cache, run_dir=tmp_path / "a",
+                        check=True)
+    m = metrics(tmp_path / "a", "bound")
+    assert m["converged"] is False and m["tenfold_possible"] is None and "did not converge" in proc.stdout + proc.stderr
+    run_pipeline(*SHORT, "rig.tension.min=6", "bound.max_intervals=5", cache_dir=cache, run_dir=tmp_path / "b",
+                 check=True)
+    m = metrics(tmp_path / "b", "bound")
+    assert "max_intervals" in m["skipped"] and m["sum_sq"] is None
