@@ -14,7 +14,7 @@ import numpy as np
 import pandas as pd
 from omegaconf import OmegaConf
 
-from pipeline.control.bound import tracking_bound, window
+from pipeline.control.bound import minimax_bound, tracking_bound, window
 from pipeline.control.figures import bound_figure
 from pipeline.control.metrics import DOF_KEYS, infeasible_reference, ranges
 from pipeline.control.plant import PlatformModel
@@ -85,6 +85,15 @@ def run(ctx: StageContext) -> dict:
     b = tracking_bound(model, nodes, states[DESIRED].to_numpy()[j], plant_mass(rig.mass, nodes[:-1], landing),
                        period, scale, run_time, states[STATE].to_numpy()[j], tau0, int(bcfg["substeps"]),
                        int(bcfg["max_iter"]))
+    extra: dict = {}
+    if bcfg["minimax_iterations"] > 0 and b.converged:
+        log.info("[bound] %d more solves for the worst DOF", bcfg["minimax_iterations"])
+        mm = minimax_bound(model, nodes, states[DESIRED].to_numpy()[j], plant_mass(rig.mass, nodes[:-1], landing),
+                           period, scale, run_time, b, int(bcfg["minimax_iterations"]), int(bcfg["substeps"]),
+                           int(bcfg["max_iter"]))
+        extra = {"minimax": {"lower": mm.lower, "upper": mm.upper, "weights": _per_dof(mm.weights),
+                             "converged": mm.converged, "iterations": int(bcfg["minimax_iterations"]),
+                             "worst_dof_factor": 1.0 / mm.lower if mm.lower > 0 else None}}
     seconds = time.perf_counter() - start
     if not b.converged:
         log.warning("[bound] IPOPT did not converge (%s): the numbers are its last iterate, not a bound", b.status)
@@ -105,4 +114,4 @@ def run(ctx: StageContext) -> dict:
             "bound_normalised_rmse": _per_dof(b.normalised),
             "controller_window_normalised_rmse": _per_dof(achieved),
             "controller_window_sum_sq": float(np.sum(achieved**2)),
-            "tenfold_possible": bool(b.sum_sq <= 6.0 / 100.0) if b.converged else None}
+            "tenfold_possible": bool(b.sum_sq <= 6.0 / 100.0) if b.converged else None, **extra}

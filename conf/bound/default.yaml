@@ -9,6 +9,8 @@ pad_s: 0.75          # window = the infeasible spans ± pad (measured: 0.5 and 1
 substeps: 2          # RK4 steps per control period (the plant integrates every controller.plant_dt_s)
 max_iter: 3000
 max_intervals: 1000  # window × controller.rate_hz above this is skipped with a warning (~100 s at 350 intervals)
+minimax_iterations: 0  # > 0: that many more (reweighted) solves bracket M*, the least any controller can get its worst
+                       #   DOF's RMSE / yardstick to (each as long as the first); e.g. bound.minimax_iterations=4
 yardstick_rmse:      # Table 4.2, periodic trajectory (the paper's CLF-QP); F* is the factor by which any controller
   surge_m: 0.0034    #   can beat these in all six DOFs at once
   sway_m: 0.0034

@@ -13,6 +13,11 @@ controller of period T has Σ_j (RMSE_j / s_j)² ≥ S*. Were every DOF's RMSE a
 would be at most 6 / F²: no controller beats the yardstick by more than F* = √(6 / S*) in all six DOFs
 at once. IPOPT finds a local optimum; the deviations are sub-millimetre and sub-degree, where the problem
 is nearly a convex QP, and it is started from the closed-loop run (a feasible point).
+
+The worst DOF (:func:`minimax_bound`): M* = min max_j r_j / s_j. For weights w ≥ 0, Σ w = 1,
+min Σ_j w_j (r_j/s_j)² ≤ Σ_j w_j (r*_j/s_j)² ≤ M*² at the minimiser r*, so each weighted solve gives a lower
+bound √(min Σ w (r/s)²) and its own max_j r_j/s_j an upper one; the weights move toward the worst DOF
+(w ← w (1 + (r/s)/max(r/s)) / 2, renormalised), which tightens both.
 """
 from __future__ import annotations
 
@@ -85,3 +90,30 @@ def tracking_bound(model: PlatformModel, t: np.ndarray, pose: np.ndarray, mass: 
                  normalised=np.sqrt(r2), sum_sq=total, factor=float(np.sqrt(6.0 / total)) if total > 0 else np.inf,
                  converged=converged, status=str(stats.get("return_status", "")),
                  iterations=int(stats.get("iter_count", -1)))
+
+
+@dataclass(frozen=True)
+class Minimax:
+    """Bounds lower ≤ M* ≤ upper on the worst DOF's r_j / s_j, the final weights, and whether every solve converged."""
+
+    lower: float
+    upper: float
+    weights: np.ndarray
+    converged: bool
+
+
+def minimax_bound(model: PlatformModel, t: np.ndarray, pose: np.ndarray, mass: np.ndarray, period: float,
+                  scale: np.ndarray, run_time: float, start: Bound, iterations: int, substeps: int = 2,
+                  max_iter: int = 3000) -> Minimax:
+    """M* bracketed by ``iterations`` reweighted solves of :func:`tracking_bound` (module docstring), from ``start``."""
+    w, lower, upper, ok, b = np.full(6, 1.0 / 6.0), 0.0, float(np.inf), True, start
+    for k in range(iterations + 1):
+        if k:
+            b = tracking_bound(model, t, pose, mass, period, scale / np.sqrt(6.0 * w), run_time, b.state, b.tension,
+                               substeps, max_iter)
+            ok = ok and b.converged
+        c = b.normalised / np.sqrt(6.0 * w)          # r_j / s_j on the yardstick itself
+        lower, upper = max(lower, float(np.sqrt(np.sum(w * c**2)))), min(upper, float(c.max()))
+        w = 0.5 * w * (1.0 + c / c.max())
+        w = w / w.sum()
+    return Minimax(lower=lower, upper=upper, weights=w, converged=ok)

@@ -28,11 +28,12 @@ class Schema:
     substeps: int = 2                # RK4 steps per control period in the optimisation
     max_iter: int = 3000             # IPOPT iterations
     max_intervals: int = 1000        # window length × controller rate above this: skipped (IPOPT time grows fast)
+    minimax_iterations: int = 0      # reweighted solves bracketing the worst DOF's least r_j / s_j (0: off)
     yardstick_rmse: Yardstick = field(default_factory=Yardstick)
 
 
 def validate(cfg: DictConfig) -> None:
     """Positive yardstick, iteration and size limits; non-negative padding."""
-    non_negative(cfg, GROUP, "pad_s")
+    non_negative(cfg, GROUP, "pad_s", "minimax_iterations")
     positive(cfg, GROUP, "substeps", "max_iter", "max_intervals",
              *(f"yardstick_rmse.{key}" for key in Yardstick.__dataclass_fields__))

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from pipeline.control.bound import tracking_bound, window
+from pipeline.control.bound import minimax_bound, tracking_bound, window
 from pipeline.control.plant import Plant
 from pipeline.rig import structure_matrix
 from pipeline.rig.statics import min_std_tensions
@@ -58,6 +58,14 @@ def test_bound_trajectory_replays_on_the_plant(model, step):
         x = plant.advance(b.state[k], tau, np.full(sub, D0.mass))[-1]
         assert np.abs(x[:6] - b.state[k + 1, :6]).max() < 1e-5             # pose: m, rad
         assert np.abs(x[6:] - b.state[k + 1, 6:]).max() < 1e-2 * max(1.0, np.abs(x[6:]).max())
+
+
+def test_minimax_brackets_the_worst_dof(model, step):
+    pose, b = step
+    n = len(pose) - 1
+    mm = minimax_bound(model, b.t, pose, np.full(n, D0.mass), PERIOD, SCALE, 1.0, b, iterations=2, substeps=4)
+    assert mm.converged and np.isclose(mm.weights.sum(), 1.0)
+    assert np.sqrt(b.sum_sq / 6.0) - 1e-9 <= mm.lower <= mm.upper + 1e-9 <= b.normalised.max() + 2e-9
 
 
 def test_window_pads_and_clips():

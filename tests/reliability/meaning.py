@@ -164,7 +164,7 @@ REPORT = Meaning(rules={"dir": "str nonempty", "embed_figures": "bool", "metrics
 
 # --- bound: pipeline/schemas/bound.py, conf/bound/default.yaml ---------------------------------------------
 BOUND = Meaning(rules={"pad_s": "num >=0", "substeps": "int >=1", "max_iter": "int >=1", "max_intervals": "int >=1",
-                       "yardstick_rmse": "any",
+                       "minimax_iterations": "int >=0", "yardstick_rmse": "any",
                        **{f"yardstick_rmse.{d}_{'m' if d in DOFS[:3] else 'deg'}": "num >0" for d in DOFS}})
 
 # --- landing: pipeline/schemas/landing.py (mass 0 = no landing) --------------------------------------------
