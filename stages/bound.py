@@ -81,16 +81,15 @@ def run(ctx: StageContext) -> dict:
     tau0 = steps[[f"tau_{i + 1}" for i in range(8)]].to_numpy()[k0:k1]
     log.info("[bound] trajectory optimisation over %.2f–%.2f s (%d periods of %.3g s, IPOPT)", nodes[0], nodes[-1],
              n, period)
+    pose, mass = states[DESIRED].to_numpy()[j], plant_mass(rig.mass, nodes[:-1], landing)
     start = time.perf_counter()
-    b = tracking_bound(model, nodes, states[DESIRED].to_numpy()[j], plant_mass(rig.mass, nodes[:-1], landing),
-                       period, scale, run_time, states[STATE].to_numpy()[j], tau0, int(bcfg["substeps"]),
-                       int(bcfg["max_iter"]))
+    b = tracking_bound(model, nodes, pose, mass, period, scale, run_time, states[STATE].to_numpy()[j], tau0,
+                       int(bcfg["substeps"]), int(bcfg["max_iter"]))
     extra: dict = {}
     if bcfg["minimax_iterations"] > 0 and b.converged:
         log.info("[bound] %d more solves for the worst DOF", bcfg["minimax_iterations"])
-        mm = minimax_bound(model, nodes, states[DESIRED].to_numpy()[j], plant_mass(rig.mass, nodes[:-1], landing),
-                           period, scale, run_time, b, int(bcfg["minimax_iterations"]), int(bcfg["substeps"]),
-                           int(bcfg["max_iter"]))
+        mm = minimax_bound(model, nodes, pose, mass, period, scale, run_time, b, int(bcfg["minimax_iterations"]),
+                           int(bcfg["substeps"]), int(bcfg["max_iter"]))
         extra = {"minimax": {"lower": mm.lower, "upper": mm.upper, "weights": _per_dof(mm.weights),
                              "converged": mm.converged, "iterations": int(bcfg["minimax_iterations"]),
                              "worst_dof_factor": 1.0 / mm.lower if mm.lower > 0 else None}}

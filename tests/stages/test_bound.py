@@ -12,7 +12,7 @@ SHORT = ("stages=[bound]", "trajectory.duration_s=2", "trajectory.ramp_s=0.5", "
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
-    return run_once(tmp_path_factory, "bound", *SHORT, "rig.tension.min=6")
+    return run_once(tmp_path_factory, "bound", *SHORT, "rig.tension.min=6", "bound.minimax_iterations=1")
 
 
 def test_bound_is_below_the_controller_and_consistent(run):
@@ -23,6 +23,9 @@ def test_bound_is_below_the_controller_and_consistent(run):
     assert m["factor"] == pytest.approx(math.sqrt(6.0 / m["sum_sq"]))
     assert m["sum_sq"] == pytest.approx(sum(v**2 for v in m["bound_normalised_rmse"].values()))
     assert m["tenfold_possible"] == (m["sum_sq"] <= 0.06)
+    mm = m["minimax"]
+    assert mm["converged"] and math.sqrt(m["sum_sq"] / 6) - 1e-9 <= mm["lower"] <= mm["upper"] + 1e-9
+    assert mm["upper"] <= max(m["bound_normalised_rmse"].values()) + 1e-9
 
 
 def test_artifacts(run):
