@@ -76,23 +76,23 @@ def user_error(exc: BaseException) -> str | None:
     return re.sub(r"\s*\n\s*", " ", text.strip())
 
 
-def _interrupted(exc: BaseException | None) -> bool:
-    """Whether a KeyboardInterrupt is in the cause chain of ``exc``."""
-    seen: list[BaseException] = []
-    while exc is not None and exc not in seen:
-        if isinstance(exc, KeyboardInterrupt):
-            return True
-        seen.append(exc)
+def _chain(exc: BaseException | None) -> list[BaseException]:
+    """``exc`` and the exceptions it was raised from or during, outermost first."""
+    chain: list[BaseException] = []
+    while exc is not None and exc not in chain:
+        chain.append(exc)
         exc = exc.__cause__ or exc.__context__
-    return False
+    return chain
+
+
+def _interrupted(exc: BaseException) -> bool:
+    """Whether a KeyboardInterrupt is in the cause chain of ``exc``."""
+    return any(isinstance(err, KeyboardInterrupt) for err in _chain(exc))
 
 
 def one_line(exc: BaseException) -> str:
     """A Hydra/OmegaConf error as one line naming the key (the cause chain is searched for one)."""
-    chain: list[BaseException] = []
-    while exc is not None and exc not in chain:
-        chain.append(exc)
-        exc = exc.__cause__ or exc.__context__  # type: ignore[assignment]
+    chain = _chain(exc)
     for err in chain:
         key = getattr(err, "full_key", None)
         if isinstance(err, OmegaConfBaseException) and key:
