@@ -1,4 +1,4 @@
-"""Control speed: QP solve time per CasADi conic plugin, and a 60 s ship run at 1 kHz against real time.
+"""Control speed: QP solve time per solver (DAQP's package and the CasADi conic plugins), and a 60 s ship run at 1 kHz against real time.
 
 ``python -m benchmarks.bench_control`` (``--short``: without the 60 s run). Three measurements:
 

@@ -5,8 +5,9 @@
 1. Closed loop of es_clf_qp and of mpc: per control step the wall time (``time.perf_counter``) and the CPU time of
    the process (``time.process_time``; the machine is shared, so wall times are pessimistic), median and p99, plus
    the late solves (wall > period). Targets for mpc: median ≤ 3 ms and p99 ≤ 10 ms (wall, from Python).
-2. The MPC's QPs (recorded in order) replayed through every available conic plugin (every 5th, warm-started in
-   order): median and p99 of the solve, failures, the largest difference to daqp (how controller.solver was chosen).
+2. The MPC's QPs (recorded in order) replayed through every available solver (every 5th, warm-started in order;
+   daqp also through CasADi's plugin): median and p99 of the solve, failures, the largest difference to daqp (how
+   controller.solver was chosen).
 3. Baseline: the same QPs each through a fresh ``casadi.Opti('conic')`` built per step (daqp), as one would write it
    first; ratio per step against our whole step (QP data + solve).
 4. With ``--figures DIR``: the comparison figures of the two closed loops (tracking error per DOF, tensions with
@@ -67,9 +68,9 @@ def _timed(params, model: PlatformModel, ref: Reference, landing: Landing) -> tu
             "fails": int((~sim.ok).sum()), "steps": len(w)}, seen, sim
 
 
-def _replay(plugin: str, problems: list[tuple], reference: list[np.ndarray] | None) -> dict:
+def _replay(plugin: str, problems: list[tuple], reference: list[np.ndarray] | None, via_casadi: bool = False) -> dict:
     n, rows = problems[0][0].shape[0], problems[0][2].shape[0]
-    qp = DenseQP(n, rows, plugin)
+    qp = DenseQP(n, rows, plugin, via_casadi=via_casadi)
     times, fails, diff, sols = [], 0, 0.0, []
     for i, prob in enumerate(problems):
         res = qp.solve(*prob)
@@ -79,7 +80,7 @@ def _replay(plugin: str, problems: list[tuple], reference: list[np.ndarray] | No
         if reference is not None and res.ok:
             diff = max(diff, float(np.abs(res.z - reference[i]).max()))
     t = np.array(times)
-    return {"plugin": plugin, "median": float(np.median(t)), "p99": float(np.percentile(t, 99)), "fails": fails,
+    return {"plugin": plugin + (" (CasADi)" if via_casadi else ""), "median": float(np.median(t)), "p99": float(np.percentile(t, 99)), "fails": fails,
             "diff": diff, "sols": sols}
 
 
@@ -144,15 +145,16 @@ def main(argv: list[str] | None = None) -> bool:
 
     sample = problems[::5]
     base = _replay("daqp", sample, None)
-    reps = [base] + [_replay(p, sample, base["sols"]) for p in available_plugins() if p not in ("daqp", "qrqp")]
+    reps = [base, _replay("daqp", sample, base["sols"], via_casadi=True)]
+    reps += [_replay(p, sample, base["sols"]) for p in available_plugins() if p not in ("daqp", "qrqp")]
     tv = {k: float(np.abs(np.diff(s.tau, axis=0)).sum()) for k, s in sims.items()}
     print(f"tension total variation: es_clf_qp {tv['es_clf_qp']:.1f} N, mpc {tv['mpc']:.1f} N "
           f"({tv['mpc'] / tv['es_clf_qp']:.2f}×; target ≤ 0.5×)")
     print(f"\nthe MPC's QPs (u = v / τ_half; {sample[0][0].shape[0]} variables, {sample[0][2].shape[0]} rows; every 5th of the run, "
-          "in order) per conic plugin")
-    print(f"{'plugin':10s} {'median µs':>10s} {'p99 µs':>10s} {'fails':>6s} {'|Δu| vs daqp':>15s}")
+          "in order) per solver")
+    print(f"{'plugin':15s} {'median µs':>10s} {'p99 µs':>10s} {'fails':>6s} {'|Δu| vs daqp':>15s}")
     for r in sorted(reps, key=lambda r: r["median"]):
-        print(f"{r['plugin']:10s} {r['median']:10.0f} {r['p99']:10.0f} {r['fails']:6d} {r['diff']:15.2e}")
+        print(f"{r['plugin']:15s} {r['median']:10.0f} {r['p99']:10.0f} {r['fails']:6d} {r['diff']:15.2e}")
 
     naive = []
     for prob in sample[::4]:

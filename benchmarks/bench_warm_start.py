@@ -45,9 +45,12 @@ def _record() -> tuple[list[tuple], int, int]:
     return seen, c.qp.n, c.qp.m
 
 
-def _iterations(plugin: str, n: int, m: int, problems: list[tuple], warm: bool) -> float | None:
-    """Mean iteration count of the plugin's conic called directly, warm-started like DenseQP or from zeros."""
-    qp = DenseQP(n, m, plugin)
+def _iterations(plugin: str, n: int, m: int, problems: list[tuple], warm: bool, via_casadi: bool) -> float | None:
+    """Mean iteration count: DAQP's own (its package reports them), else the plugin's conic called directly,
+    warm-started like DenseQP or from zeros."""
+    qp = DenseQP(n, m, plugin, warm_start=warm, via_casadi=via_casadi)
+    if qp.conic is None:
+        return float(np.mean([qp.solve(*prob).iterations for prob in problems]))
     x, lx, la, its = np.zeros(n), np.zeros(n), np.zeros(m), []
     for H, g, A, lba, uba, lbx, ubx in problems:
         sol = qp.conic(h=H, g=g, a=A, lba=lba, uba=uba, lbx=lbx, ubx=ubx, x0=x, lam_x0=lx, lam_a0=la)
@@ -61,8 +64,9 @@ def _iterations(plugin: str, n: int, m: int, problems: list[tuple], warm: bool) 
     return float(np.mean(its))
 
 
-def _replay(plugin: str, n: int, m: int, problems: list[tuple]) -> dict:
-    qps = {"warm": DenseQP(n, m, plugin), "cold": DenseQP(n, m, plugin, warm_start=False)}
+def _replay(plugin: str, n: int, m: int, problems: list[tuple], via_casadi: bool = False) -> dict:
+    qps = {"warm": DenseQP(n, m, plugin, via_casadi=via_casadi),
+           "cold": DenseQP(n, m, plugin, warm_start=False, via_casadi=via_casadi)}
     for qp in qps.values():
         qp.solve(*problems[0])                              # the first call allocates
         qp.reset()
@@ -79,11 +83,11 @@ def _replay(plugin: str, n: int, m: int, problems: list[tuple]) -> dict:
         same += bool(np.array_equal(a, b))
         if res["warm"].ok and res["cold"].ok:
             diff = max(diff, float(np.abs(a[:n - 1] - b[:n - 1]).max()))
-    return {"plugin": plugin, **{f"{k}_{s}": float(f(np.array(v))) for k, v in us.items()
+    return {"plugin": plugin + (" (CasADi)" if via_casadi else ""), **{f"{k}_{s}": float(f(np.array(v))) for k, v in us.items()
                                  for s, f in (("median", np.median), ("p99", lambda t: np.percentile(t, 99)))},
             "fails_warm": fails["warm"], "fails_cold": fails["cold"], "same_pct": 100.0 * same / len(problems),
-            "diff": diff, "it_warm": _iterations(plugin, n, m, problems, True),
-            "it_cold": _iterations(plugin, n, m, problems, False)}
+            "diff": diff, "it_warm": _iterations(plugin, n, m, problems, True, via_casadi),
+            "it_cold": _iterations(plugin, n, m, problems, False, via_casadi)}
 
 
 def main() -> bool:
@@ -91,17 +95,17 @@ def main() -> bool:
     problems, n, m = _record()
     print(f"{len(problems)} ES-CLF-QPs ({n} variables, {m} row) of the default control run, replayed in order; "
           "warm = from the last solution, cold = from zeros")
-    head = (f"{'plugin':8s} {'median µs warm':>14s} {'cold':>7s} {'cold/warm':>9s} {'p99 µs warm':>11s} {'cold':>7s} "
+    head = (f"{'plugin':15s} {'median µs warm':>14s} {'cold':>7s} {'cold/warm':>9s} {'p99 µs warm':>11s} {'cold':>7s} "
             f"{'iter warm':>9s} {'cold':>6s} {'bitwise equal':>13s} {'max |Δτ| N':>10s} {'fails w/c':>9s}")
     print(head)
-    for p in available_plugins():
-        r = _replay(p, n, m, problems)
+    for p, via in [("daqp", False), ("daqp", True), *((p, False) for p in available_plugins() if p != "daqp")]:
+        r = _replay(p, n, m, problems, via)
         it = ["-" if v is None else f"{v:.2f}" for v in (r["it_warm"], r["it_cold"])]
-        print(f"{p:8s} {r['warm_median']:14.1f} {r['cold_median']:7.1f} {r['cold_median'] / r['warm_median']:9.2f} "
+        print(f"{r['plugin']:15s} {r['warm_median']:14.1f} {r['cold_median']:7.1f} {r['cold_median'] / r['warm_median']:9.2f} "
               f"{r['warm_p99']:11.1f} {r['cold_p99']:7.1f} {it[0]:>9s} {it[1]:>6s} {r['same_pct']:12.1f}% "
               f"{r['diff']:10.2e} {r['fails_warm']:4d}/{r['fails_cold']:<4d}")
-    print("bitwise equal at 100 %: the plugin ignores x0/lam (daqp rebuilds its workspace every call; qpOASES "
-          "hot-starts from its own memory in both columns)")
+    print("bitwise equal at 100 %: the plugin ignores x0/lam (CasADi's daqp rebuilds its workspace every call; "
+          "qpOASES hot-starts from its own memory in both columns); daqp's package starts from the last multipliers")
     return True
 
 

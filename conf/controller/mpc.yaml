@@ -14,7 +14,8 @@ name: mpc
 kind: mpc
 rate_hz: 100.0
 plant_dt_s: 0.001
-solver: daqp              # measured on the MPC's own QPs (benchmarks/bench_mpc.py): fastest, same optimum as qpoases
+solver: daqp              # DAQP's package, measured on the MPC's own QPs (benchmarks/bench_mpc.py): 92 µs median vs 1001 µs
+                          #   for qpoases (same optimum) and 1030 µs for daqp through CasADi's plugin
 horizon_s: 0.25           # periodic: S 0.5286 at 0.2 s, 0.5252 at 0.25 s, 0.5255 at 0.3 s (a larger QP)
 node_dt_s: 0.03           # v linear between nodes after the first period; periodic: 0.02 → S 0.5238 at ~2× the
                           #   solve time, 0.03 → 0.5252, 0.05 → 0.5377; ship roll 0.47 mdeg at 0.03, 9.9 at 0.05

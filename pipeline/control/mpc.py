@@ -48,9 +48,9 @@ cost-to-go: the standard terminal cost against short-horizon instability), τ₋
 period, ρ = ``tension_rate_max``, w_v = ``velocity_weight`` (s²), w_m = ``margin_weight`` (the paper's aim of
 tensions away from their limits), w_r = ``rate_weight``. The rate limit is hard on the applied step only; in the
 rest of the plan it is a cost. Always feasible: v_0 = τ₋ − K z_0 meets the box, and each row's τ_k (k = s_i) is
-K z_k + v_i, its own node's value (the rows before it hold only earlier nodes'). Solved by a CasADi conic plugin
-(``solver``, default daqp: measured, benchmarks/bench_mpc.py). One QP per period; its plan, shifted by one period,
-is the next linearisation point.
+K z_k + v_i, its own node's value (the rows before it hold only earlier nodes'). Solved by DenseQP (``solver``,
+default daqp, DAQP's package: measured, benchmarks/bench_mpc.py). One QP per period; its plan, shifted by one
+period, is the next linearisation point.
 
 Start: before a run the cables sit at their lower limits; ρ must bring them to the home tensions (eq. 1.11 for the
 weight at home) within one horizon, else the configuration is refused (ConfigError naming the key).
@@ -161,7 +161,7 @@ class Mpc(TensionController):
         self._build_constant()
         # DAQP's default primal tolerance let rows of the plan miss by up to 5e-5 N, more than DenseQP's check
         # accepts (2 of 1100 solves failed on `periodic`); 1e-9 meets them to 1e-14 at no measurable cost
-        tight = {"daqp": {"primal_tol": 1e-9}} if params.solver == "daqp" else None
+        tight = {"primal_tol": 1e-9} if params.solver == "daqp" else None
         self.qp = DenseQP(self.N * m, len(self.starts) * m, params.solver, options=tight)
         self._pre: dict[str, np.ndarray] | None = None
         self._blas = ThreadpoolController()
@@ -177,8 +177,11 @@ class Mpc(TensionController):
         self.starts = np.flatnonzero(np.r_[False, np.diff(self.blk) > 0])   # first sample of nodes 1..N−1
         wq = 1.0 / self.s**2
         self.wz = np.r_[wq, p.velocity_weight * wq]                   # per unit time on z = [e, ė]
+        self._zrows = np.flatnonzero(self.wz > 0)                     # the weighted rows of z (the residuals')
+        self._sqwz = np.sqrt(T * self.wz[self._zrows])
         half = 0.5 * (self.hi - self.lo)
         self.wm = T * p.margin_weight / half**2                       # per sample, on τ − τ_mid
+        self._sm = np.sqrt(np.tile(self.wm, K))
         self.wr = p.rate_weight / (self.rho**2 * T)                   # per sample, on τ_k − τ_{k−1}
         self.Dn = np.tile(half, N)                                    # v = τ_half u (u of order 1)
         Phi, Bd = self._home_model()
@@ -252,7 +255,7 @@ class Mpc(TensionController):
         w = (1.0 / self.model_mass - 1.0 / self.nominal_mass) / dtheta
         mix = (lambda a, b: a + w * (b - a)) if w != 0.0 else (lambda a, b: a)  # noqa: E731
         out = {key: mix(pre[key + "0"][sl], pre[key + "1"][sl]) for key in ("c", "B", "dq", "dqd", "dB")}
-        out["B_theta"] = (pre["B1"][sl] - pre["B0"][sl]) / dtheta
+        out["B_theta"] = (pre["B1"][k0:k0 + 2] - pre["B0"][k0:k0 + 2]) / dtheta   # the first interval's ends
         return out
 
     def discretise(self, k0: int, guess: np.ndarray) -> tuple[np.ndarray, ...]:
@@ -273,23 +276,25 @@ class Mpc(TensionController):
         ramp = lambda a: G @ avg(a) + G1 @ np.diff(a, axis=0)  # noqa: E731  (a linear along each interval)
         Bd = ramp(tm["B"])
         w = ramp(tm["c"][:, :, None])[:, :, 0] + G @ self.observer.dhat
-        return Phi, Bd, w, G, ramp(tm["B_theta"][:2])[0]
+        Bth = tm["B_theta"]
+        return Phi, Bd, w, G, G[0] @ (0.5 * (Bth[0] + Bth[1])) + G1[0] @ (Bth[1] - Bth[0])
 
     def condense(self, z0: np.ndarray, Phi: np.ndarray, Bd: np.ndarray, w: np.ndarray) -> tuple:
         """The pre-stabilised prediction τ_k = K z_k + E_k v: z_k = z̄_k + S_k v for k = 0..K (z̄ (K+1, 12),
         S (K+1, 12, N m)) and τ_k = τ̄_k + T_k v for k = 0..K−1 (τ̄ (K, m), T (K, m, N m))."""
         K, m, Kfb = self.K, self.m, self.Kfb
-        zbar = np.empty((K + 1, 12))
-        S = np.zeros((K + 1, 12, self.N * m))
-        zbar[0] = z0
+        n = self.N * m
+        # [z̄_k, S_k] in one recursion: [z̄, S]_{k+1} = Φc_k [z̄, S]_k + [w_k, B_c,k E_k]
+        zS = np.zeros((K + 1, 12, 1 + n))
+        zS[0, :, 0] = z0
         Phic = Phi + Bd @ Kfb
-        E = self._E
+        drive = np.concatenate([w[:, :, None], Bd @ self._E], axis=2)
         for k in range(K):
-            c = self._cols[k]                               # no columns of later nodes yet
-            zbar[k + 1] = Phic[k] @ zbar[k] + w[k]
-            S[k + 1, :, :c] = Phic[k] @ S[k, :, :c] + Bd[k] @ E[k, :, :c]
+            c = 1 + self._cols[k]                           # no columns of later nodes yet
+            zS[k + 1, :, :c] = Phic[k] @ zS[k, :, :c] + drive[k, :, :c]
+        zbar, S = zS[:, :, 0], zS[:, :, 1:]
         taubar = zbar[:-1] @ Kfb.T
-        Tv = np.einsum("ij,kjn->kin", Kfb, S[:-1]) + self._E
+        Tv = Kfb @ S[:-1] + self._E
         return zbar, S, taubar, Tv
 
     def qp_data(self, t: float, x: np.ndarray, tau_prev: np.ndarray, guess: np.ndarray) -> tuple:
@@ -301,14 +306,14 @@ class Mpc(TensionController):
         z0 = np.r_[pose_error(x[:6], self._pre["pose"][k0]), x[6:] - self._pre["vel"][k0]]
         Phi, Bd, w, G, Gth = self.discretise(k0, guess)
         zbar, S, taubar, Tv = self.condense(z0, Phi, Bd, w)
-        m, n = self.m, self.N * self.m
-        Wz = self.period * self.wz
+        m, n, rows, sz, sm = self.m, self.N * self.m, self._zrows, self._sqwz, self._sm
         dT = np.diff(Tv, axis=0, prepend=0.0 * Tv[:1]).reshape(-1, n)   # τ_k − τ_{k−1}, τ_{−1} = τ₋
         dt = np.diff(taubar, axis=0, prepend=tau_prev[None, :]).ravel()
-        sm, sr = np.sqrt(np.tile(self.wm, self.K)), np.sqrt(self.wr)
-        # ½ H = MᵀM and ½ g = Mᵀr for the residuals M v + r: weighted errors, margins, rates (and the terminal cost)
-        blocks = [(np.sqrt(Wz)[None, :, None] * S[1:]).reshape(-1, n), sm[:, None] * Tv.reshape(-1, n), sr * dT]
-        res = [(np.sqrt(Wz) * zbar[1:]).ravel(), sm * (taubar - self.tau_mid).ravel(), sr * dt]
+        sr = np.sqrt(self.wr)
+        # ½ H = MᵀM and ½ g = Mᵀr for the residuals M v + r: weighted errors (rows of weight 0 left out), margins,
+        # rates (and the terminal cost)
+        blocks = [(sz[:, None] * S[1:, rows]).reshape(-1, n), sm[:, None] * Tv.reshape(-1, n), sr * dT]
+        res = [(sz * zbar[1:, rows]).ravel(), sm * (taubar - self.tau_mid).ravel(), sr * dt]
         if self.P is not None:
             blocks.append(self.Lp @ S[-1])
             res.append(self.Lp @ zbar[-1])

@@ -1,29 +1,32 @@
-"""Dense QP, built once with ``casadi.conic`` and re-solved every control step, warm-started where the plugin can be.
+"""Dense QP, built once and re-solved every control step, warm-started where the solver can be.
 
     min_z ½ zᵀ H z + gᵀ z   s.t.   lba ≤ A z ≤ uba,   lbz ≤ z ≤ ubz.
 
-The conic is wrapped in one MX Function with a single packed input and output, so a solve from Python
-costs one argument conversion each way (the per-call overhead dominates for these 9-variable QPs).
-The previous primal/dual solution is passed back as x0/lam_x0/lam_a0. What each plugin of CasADi 3.8 makes of
-it, measured on the 1 100 QPs of the default control run (``python -m benchmarks.bench_warm_start``):
+``daqp`` (the default ``controller.solver``) is DAQP's own Python package (Arnström, Bemporad & Axehill 2022;
+the solver's author maintains it), called directly: one C call per solve, warm-started with the last solution's
+multipliers (``dual_start``: DAQP is a dual active-set method and starts from the working set they mark). The
+same solver through CasADi 3.8's ``daqp`` conic plugin costs 1.2 ms per MPC QP against 0.06 ms (72 variables,
+64 rows; ``python -m benchmarks.bench_mpc``), because that interface rebuilds DAQP's workspace on every call and
+never reads x0 or the multipliers (its ``daqp`` options take only DAQP's tolerances; ``warm_start`` is refused).
 
-- daqp (the default ``controller.solver``) **cannot be warm-started through CasADi 3.8**: its interface rebuilds
-  the DAQP workspace (``setup_daqp``) on every call with an empty working set (only rows with lba = uba start
-  active) and frees it afterwards: x0 and the multipliers are never read, and its ``daqp`` options take only
-  DAQP's tolerances (``warm_start`` is refused as unknown). DAQP is a dual active-set method, warm-started by
-  an initial working set (the ``sense`` flags of its own C/Python API), which CasADi does not pass on. The
-  solutions with and without the warm start are bitwise equal, the solve times equal within noise.
+The other solvers are CasADi conic plugins, each wrapped in one MX Function with a single packed input and output
+so a solve costs one argument conversion each way; the previous primal/dual solution is passed as
+x0/lam_x0/lam_a0. What each makes of it, measured on the 1 100 QPs of the default control run
+(``python -m benchmarks.bench_warm_start``):
+
 - qpOASES hot-starts from its own memory of the last solve and ignores x0 (bitwise-equal solutions either way);
   highs and proxqp ignore it too.
 - qrqp and osqp use it: different solutions (within 1e-10 N and 2e-5 N), and on this sequence it does not pay
   (qrqp needs more iterations from the last solution than from zeros, osqp fails the KKT check on 18 of the
   QPs warm against 0 cold).
 
-``options`` are added to the plugin's options (the MPC tightens DAQP's ``primal_tol``).
-``warm_start=False`` passes zeros instead (the cold baseline). ``conic`` is the CasADi conic itself: called
-directly (not through the packed function), its ``stats()`` give the plugin's iteration count.
+``options`` are added to the solver's options (the MPC tightens DAQP's ``primal_tol``); ``via_casadi`` solves
+``daqp`` through CasADi's plugin instead (the benchmarks' comparison). ``warm_start=False`` passes zeros (no
+``dual_start`` for daqp): the cold baseline. ``conic`` is the CasADi conic itself (None for daqp): called directly
+(not through the packed function), its ``stats()`` give the plugin's iteration count; daqp reports its own in
+:attr:`QPResult.iterations`.
 
-Success is judged from the returned point, the same way for every plugin: finite, bounds and rows
+Success is judged from the returned point, the same way for every solver: finite, bounds and rows
 satisfied within ``feas_tol`` (scaled) and the KKT stationarity residual |H z + g + Aᵀλ_a + λ_x| within
 ``kkt_tol`` (scaled). A failed solve is reported, never raised; the caller decides what to hold.
 """
@@ -34,12 +37,13 @@ import time
 from dataclasses import dataclass
 
 import casadi as ca
+import daqp
 import numpy as np
 
 log = logging.getLogger(__name__)
 
 PLUGINS = ("daqp", "qpoases", "osqp", "proxqp", "qrqp", "highs")
-"""Conic plugins of CasADi 3.8 that solve these problems. Measured and left out: superscs (does not converge
+"""The solvers: DAQP's package, then the conic plugins of CasADi 3.8 that solve these problems. Measured and left out: superscs (does not converge
 in 10⁴ iterations), ipqp (NaN on feasible tension-distribution QPs), hpipm (needs an OCP structure);
 clarabel, cplex, gurobi, ooqp and sqic are not shipped or not licensed in this build."""
 
@@ -55,33 +59,45 @@ _OPTIONS: dict[str, dict] = {
 
 
 def available_plugins() -> list[str]:
-    """The plugins of :data:`PLUGINS` this CasADi build can load."""
-    return [p for p in PLUGINS if ca.has_conic(p)]
+    """The solvers of :data:`PLUGINS` available here (daqp always; the CasADi plugins this build can load)."""
+    return [p for p in PLUGINS if p == "daqp" or ca.has_conic(p)]
 
 
 @dataclass(frozen=True)
 class QPResult:
-    """Solution z, multipliers, success flag and the wall time of the solve (µs)."""
+    """Solution z, multipliers, success flag, the wall time of the solve (µs) and the solver's iterations (daqp;
+    −1 where the packed CasADi call does not report them)."""
 
     z: np.ndarray
     lam_x: np.ndarray
     lam_a: np.ndarray
     ok: bool
     solve_us: float
+    iterations: int = -1
 
 
 class DenseQP:
-    """A QP of n variables and m rows with dense H and A, solved by CasADi conic plugin ``plugin``."""
+    """A QP of n variables and m rows with dense H and A, solved by ``plugin`` (module docstring)."""
 
     def __init__(self, n: int, m: int, plugin: str = "daqp", feas_tol: float = 1e-7, kkt_tol: float = 1e-6,
-                 warm_start: bool = True, options: dict | None = None) -> None:
+                 warm_start: bool = True, options: dict | None = None, via_casadi: bool = False) -> None:
         if plugin not in _OPTIONS:
             raise ValueError(f"DenseQP: unknown plugin {plugin!r}; one of {', '.join(PLUGINS)}")
-        if not ca.has_conic(plugin):
+        self.native = plugin == "daqp" and not via_casadi
+        if not (self.native or ca.has_conic(plugin)):
             raise ValueError(f"DenseQP: CasADi conic plugin {plugin!r} is not available in this build")
         self.n, self.m, self.plugin = n, m, plugin
         self.feas_tol, self.kkt_tol, self.warm_start = feas_tol, kkt_tol, warm_start
-        opts = dict(_OPTIONS[plugin], **(options or {}), error_on_fail=False)
+        self._z = np.zeros(n)
+        self._lx = np.zeros(n)
+        self._la = np.zeros(m)
+        self._dual: np.ndarray | None = None          # daqp's dual_start: the last success's multipliers
+        if self.native:
+            self._daqp = dict(options or {})
+            self.conic = None
+            return
+        opts = dict(_OPTIONS[plugin], **({plugin: options} if plugin == "daqp" and options else options or {}),
+                    error_on_fail=False)
         self.conic = solver = ca.conic("qp", plugin, {"h": ca.Sparsity.dense(n, n), "a": ca.Sparsity.dense(m, n)},
                                        opts)
         sizes = [n * n, n, m * n, m, m, n, n, n, n, m]
@@ -91,33 +107,47 @@ class DenseQP:
         sol = solver(h=ca.reshape(H, n, n), g=g, a=ca.reshape(A, m, n), lba=lba, uba=uba, lbx=lbx, ubx=ubx,
                      x0=x0, lam_x0=lx0, lam_a0=la0)
         self._fn = ca.Function("qp_packed", [packed], [ca.vertcat(sol["x"], sol["lam_x"], sol["lam_a"])])
-        self._z = np.zeros(n)
-        self._lx = np.zeros(n)
-        self._la = np.zeros(m)
 
     def reset(self) -> None:
         """Forget the warm start."""
         self._z[:], self._lx[:], self._la[:] = 0.0, 0.0, 0.0
+        self._dual = None
 
     def solve(self, H: np.ndarray, g: np.ndarray, A: np.ndarray, lba: np.ndarray, uba: np.ndarray,
               lbx: np.ndarray, ubx: np.ndarray) -> QPResult:
         """Solve one instance (H (n,n), g (n,), A (m,n), bounds) warm-started from the last success."""
         n, m = self.n, self.m
-        data = np.concatenate([np.ravel(H, order="F"), np.ravel(g), np.ravel(A, order="F"), np.ravel(lba),
-                               np.ravel(uba), np.ravel(lbx), np.ravel(ubx), self._z, self._lx, self._la])
+        H, A = np.asarray(H, dtype=float).reshape(n, n), np.asarray(A, dtype=float).reshape(m, n)
+        g, lba, uba, lbx, ubx = (np.ravel(np.asarray(v, dtype=float)) for v in (g, lba, uba, lbx, ubx))
         t0 = time.perf_counter()
-        try:
-            out = np.asarray(self._fn(data)).ravel()
-        except RuntimeError as exc:   # some plugins (qpOASES) raise on an infeasible problem
-            log.debug("conic %s failed: %s", self.plugin, str(exc).splitlines()[-1])
-            out = np.full(2 * n + m, np.nan)
+        out, iterations = self._daqp_solve(H, g, A, lba, uba, lbx, ubx) if self.native else \
+            (self._conic_solve(H, g, A, lba, uba, lbx, ubx), -1)
         solve_us = (time.perf_counter() - t0) * 1e6
         z, lx, la = out[:n], out[n:2 * n], out[2 * n:]
-        ok = self._check(np.asarray(H).reshape(n, n), np.ravel(g), np.asarray(A).reshape(m, n), np.ravel(lba),
-                         np.ravel(uba), np.ravel(lbx), np.ravel(ubx), z, lx, la)
+        ok = self._check(H, g, A, lba, uba, lbx, ubx, z, lx, la)
         if ok and self.warm_start:
             self._z, self._lx, self._la = z.copy(), lx.copy(), la.copy()
-        return QPResult(z, lx, la, ok, solve_us)
+            self._dual = out[n:].copy()
+        return QPResult(z, lx, la, ok, solve_us, iterations)
+
+    def _daqp_solve(self, H, g, A, lba, uba, lbx, ubx) -> tuple[np.ndarray, int]:
+        """DAQP's package: the simple bounds are its first n constraints; multipliers in the order (λ_x, λ_a),
+        the sign convention of CasADi's (positive at an upper bound)."""
+        x, _, flag, info = daqp.solve(H, g, A, np.r_[ubx, uba], np.r_[lbx, lba], dual_start=self._dual,
+                                      **self._daqp)
+        if flag < 1:                                    # 1 optimal, 2 soft optimal; < 1 infeasible, cycling, ...
+            log.debug("daqp failed: exit flag %d", flag)
+            return np.full(2 * self.n + self.m, np.nan), int(info["iterations"])
+        return np.r_[x, info["lam"]], int(info["iterations"])
+
+    def _conic_solve(self, H, g, A, lba, uba, lbx, ubx) -> np.ndarray:
+        data = np.concatenate([np.ravel(H, order="F"), g, np.ravel(A, order="F"), lba, uba, lbx, ubx, self._z,
+                               self._lx, self._la])
+        try:
+            return np.asarray(self._fn(data)).ravel()
+        except RuntimeError as exc:   # some plugins (qpOASES) raise on an infeasible problem
+            log.debug("conic %s failed: %s", self.plugin, str(exc).splitlines()[-1])
+            return np.full(2 * self.n + self.m, np.nan)
 
     def _check(self, H, g, A, lba, uba, lbx, ubx, z, lx, la) -> bool:
         if not (np.all(np.isfinite(z)) and np.all(np.isfinite(lx)) and np.all(np.isfinite(la))):

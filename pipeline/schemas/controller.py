@@ -23,7 +23,7 @@ class Schema:
     kind: str = MISSING                # es_clf_qp | clf_qp_paper | pd_tension_distribution | mpc
     rate_hz: float = MISSING           # controller rate; must divide the plant rate 1/plant_dt_s
     plant_dt_s: float = MISSING        # fixed RK4 step of the plant
-    solver: str = MISSING              # CasADi conic plugin
+    solver: str = MISSING              # daqp (DAQP's package) or a CasADi conic plugin
     penalty: float = MISSING           # p, weight of δ² (eq. 2.7)
     decay_rate: float = MISSING        # λ of the CLF row of eq. (2.7) (clf_qp_paper)
     q_pos: float = MISSING             # CARE weights (es_clf_qp)
@@ -72,7 +72,7 @@ def validate(cfg: DictConfig) -> None:
     """Known kind and solver, positive rates / gains / weights, a controller rate dividing the plant rate."""
     require(cfg.kind in KINDS, "controller.kind", f"must be one of {', '.join(KINDS)}; got {cfg.kind!r}")
     require(cfg.solver in PLUGINS, "controller.solver",
-            f"must be one of {', '.join(PLUGINS)} (CasADi conic plugins); got {cfg.solver!r}")
+            f"must be one of {', '.join(PLUGINS)} (DAQP's package, then CasADi conic plugins); got {cfg.solver!r}")
     uses = set(USES[cfg.kind])
     for key in sorted(unused(cfg)):
         require(OmegaConf.is_missing(cfg, key), f"controller.{key}",

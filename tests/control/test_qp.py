@@ -1,4 +1,4 @@
-"""DenseQP: every available conic plugin finds the same optimum; failures are reported, not raised."""
+"""DenseQP: every available solver finds the same optimum; failures are reported, not raised; warm starts."""
 import numpy as np
 import pytest
 
@@ -56,14 +56,32 @@ def _sequence(qp):
     return out
 
 
-def test_daqp_ignores_the_warm_start():
+def test_casadi_daqp_ignores_the_warm_start():
     """CasADi's daqp interface never reads x0/lam (qp.py): warm and cold solutions are bitwise equal. If a CasADi
     update starts using them, this fails and qp.py's account of the warm start must be rewritten."""
-    warm, cold = _sequence(DenseQP(8, 6, "daqp")), _sequence(DenseQP(8, 6, "daqp", warm_start=False))
+    warm = _sequence(DenseQP(8, 6, "daqp", via_casadi=True))
+    cold = _sequence(DenseQP(8, 6, "daqp", warm_start=False, via_casadi=True))
     assert all(r.ok for r in warm + cold)
     assert all(np.any(np.isclose(r.z, LO) | np.isclose(r.z, HI)) for r in warm)   # not the unconstrained case
     for a, c in zip(warm, cold):
         assert np.array_equal(a.z, c.z) and np.array_equal(a.lam_x, c.lam_x)
+
+
+def test_daqp_uses_the_warm_start_and_finds_the_same_optimum():
+    """DAQP's package reads dual_start: solving the same QP again from its own multipliers takes no more than one
+    iteration (more from none), a warm sequence ends where the cold one does, and both equal CasADi's daqp."""
+    H, _, A, b = _problem(0)
+    args = (H, PULL, A, b, b, np.full(8, LO), np.full(8, HI))
+    qp = DenseQP(8, 6, "daqp")
+    first = qp.solve(*args)
+    again = qp.solve(*args)
+    assert first.ok and again.ok and again.iterations <= 1 < first.iterations
+    warm, cold = _sequence(DenseQP(8, 6, "daqp")), _sequence(DenseQP(8, 6, "daqp", warm_start=False))
+    other = _sequence(DenseQP(8, 6, "daqp", via_casadi=True))
+    assert all(r.ok for r in warm + cold)
+    for a, c, o in zip(warm, cold, other):
+        np.testing.assert_allclose(a.z, c.z, atol=1e-9)
+        np.testing.assert_allclose(a.z, o.z, atol=1e-9)
 
 
 def test_qrqp_uses_the_warm_start_and_finds_the_same_optimum():
