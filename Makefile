@@ -3,7 +3,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: run test setup bench clean
+.PHONY: run test test-slow setup bench clean
 
 setup: $(STAMP)
 
@@ -17,9 +17,16 @@ run: $(STAMP)
 	$(PY) -m pipeline $(ARGS)
 
 # The suite on every core (pytest-xdist; one file per worker, so a module's fixtures are built once), longest files
-# first (tests/conftest.py): one worker starts on the SLURM cluster tests, whose jobs run beside the other worker.
+# first (tests/conftest.py). `test`: every test but the long ones marked `slow`; `test-slow`: those (the SLURM cluster
+# sweeps first, their jobs running beside the other worker; real-process kills, the full fuzz, the stage runs at full
+# size). CI (.ci/run) runs both.
+PYTEST := $(PY) -m pytest -n auto --dist loadfile --no-loadscope-reorder
+
 test: $(STAMP)
-	$(PY) -m pytest -n auto --dist loadfile --no-loadscope-reorder $(PYTEST_ARGS)
+	$(PYTEST) -m "not slow" $(PYTEST_ARGS)
+
+test-slow: $(STAMP)
+	$(PYTEST) -m slow $(PYTEST_ARGS)
 
 bench: $(STAMP)
 	$(PY) -m benchmarks

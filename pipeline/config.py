@@ -57,14 +57,15 @@ def no_nan(value: object, where: str) -> None:
 
 def compose_group(group: str, option: str, *overrides: str) -> dict:
     """The plain ``group`` subtree of ``<group>=<option>`` as Hydra composes it from conf/ (for benchmarks and
-    tests), with ``<group>.<key>=<value>`` overrides, validated."""
+    tests), with ``<group>.<key>=<value>`` overrides, validated. Composed alone (``+<group>=<option>``, no
+    primary config): no group interpolates another, and it is 4× faster than composing every group."""
     from hydra import compose, initialize_config_dir
 
     from pipeline.artifacts import ROOT
 
     register()
     with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base=None):
-        cfg = compose("config", overrides=[f"{group}={option}", *(f"{group}.{o}" for o in overrides)])
+        cfg = compose(overrides=[f"+{group}={option}", *(f"{group}.{o}" for o in overrides)])
     module = next(m for m in schemas.modules() if m.GROUP == group)
     module.validate(cfg[group])
     return OmegaConf.to_container(cfg[group], resolve=True)  # type: ignore[return-value]

@@ -10,14 +10,13 @@ from __future__ import annotations
 
 import ast
 import errno
+import functools
 import graphlib
 import hashlib
 import importlib
-import importlib.util
 import json
 import logging
 import os
-import pkgutil
 import shutil
 import sys
 import time
@@ -39,39 +38,45 @@ MANIFEST = "manifest.json"
 
 @dataclass(frozen=True)
 class Stage:
-    """A registered stage: what it reads, what it needs, and the function that runs it."""
+    """A registered stage: what it reads, what it needs, and where its ``run(ctx) -> metrics`` lives."""
 
     name: str
     reads: tuple[str, ...]
     needs: tuple[str, ...]
-    run: Callable[[StageContext], dict[str, Any]]
     module: str
+    function: str = "run"
     cached: bool = True
     last: bool = False
     on_request: bool = False
 
-
-_REGISTRY: dict[str, Stage] = {}
+    def run(self, ctx: StageContext) -> dict[str, Any]:
+        """Import the stage's module (only a stage that runs is imported) and call its function."""
+        return getattr(importlib.import_module(self.module), self.function)(ctx)
 
 
 def stage(name: str, reads: tuple[str, ...] = (), needs: tuple[str, ...] = (), *, cached: bool = True,
           last: bool = False, on_request: bool = False) -> Callable[[Callable[[StageContext], dict[str, Any]]],
                                                                    Callable[..., Any]]:
-    """Register ``run(ctx) -> metrics`` as stage ``name``. ``last`` stages run after all others;
-    ``on_request`` stages (long studies) run only when named in ``stages``, not in the default "all"."""
-    def register(fn: Callable[[StageContext], dict[str, Any]]) -> Callable[..., Any]:
-        _REGISTRY[name] = Stage(name, tuple(reads), tuple(needs), fn, fn.__module__, cached, last, on_request)
-        return fn
-    return register
+    """Mark ``run(ctx) -> metrics`` as stage ``name`` (literal arguments: :func:`registry` reads them from the
+    source). ``last`` stages run after all others; ``on_request`` stages (long studies) run only when named in
+    ``stages``, not in the default "all"."""
+    return lambda fn: fn
 
 
 def registry() -> dict[str, Stage]:
-    """Every stage in the ``stages`` package (imported on first use)."""
-    import stages
-
-    for info in pkgutil.iter_modules(stages.__path__):
-        importlib.import_module(f"stages.{info.name}")
-    return dict(sorted(_REGISTRY.items()))
+    """Every ``@stage(...)`` of the ``stages`` package, read from the modules' source without importing them
+    (importing all ten took ~2 s of each process's start: a SLURM job, a sweep)."""
+    found: dict[str, Stage] = {}
+    for path in sorted((ROOT / "stages").glob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text())):
+            for dec in getattr(node, "decorator_list", []):
+                if isinstance(dec, ast.Call) and isinstance(dec.func, ast.Name) and dec.func.id == "stage":
+                    name, *rest = (ast.literal_eval(a) for a in dec.args)
+                    kw = dict(zip(("reads", "needs"), rest), **{k.arg: ast.literal_eval(k.value)
+                                                                for k in dec.keywords})
+                    found[name] = Stage(name, tuple(kw.pop("reads", ())), tuple(kw.pop("needs", ())),
+                                        f"stages.{path.stem}", node.name, **kw)
+    return dict(sorted(found.items()))
 
 
 def plan(requested: list[str], known: dict[str, Stage]) -> list[Stage]:
@@ -112,25 +117,31 @@ def plan(requested: list[str], known: dict[str, Stage]) -> list[Stage]:
 
 # --- cache keys -----------------------------------------------------------------------------------
 def _module_file(name: str) -> Path | None:
-    try:
-        spec = importlib.util.find_spec(name)
-    except (ModuleNotFoundError, ValueError):  # ``from pkg.mod import Name``: Name is no module
-        return None
-    if spec is None or spec.origin is None or not spec.origin.endswith(".py"):
-        return None
-    path = Path(spec.origin).resolve()
-    return path if ROOT in path.parents else None
+    """The source file of project module ``name`` (``pipeline.*``, ``stages.*``), found on disk without importing
+    it (``from pkg.mod import Name``: Name is no module, None)."""
+    base = ROOT.joinpath(*name.split("."))
+    for path in (base.with_suffix(".py"), base / "__init__.py"):
+        if path.is_file():
+            return path
+    return None
 
 
-def _imports(path: Path) -> set[str]:
+def _imports(path: Path) -> frozenset[str]:
+    return _imports_in(path.read_text())
+
+
+@functools.lru_cache(maxsize=None)
+def _imports_in(source: str) -> frozenset[str]:
+    """The project modules a source imports (memoised on the source text: a sweep's jobs and the stages of one
+    run digest the same files again)."""
     names: set[str] = set()
-    for node in ast.walk(ast.parse(path.read_text())):
+    for node in ast.walk(ast.parse(source)):
         if isinstance(node, ast.Import):
             names.update(a.name for a in node.names)
         elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
             names.add(node.module)
             names.update(f"{node.module}.{a.name}" for a in node.names)
-    return {n for n in names if n.split(".")[0] in ("pipeline", "stages")}
+    return frozenset(n for n in names if n.split(".")[0] in ("pipeline", "stages"))
 
 
 def code_digest(module: str) -> str:

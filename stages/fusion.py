@@ -42,7 +42,8 @@ from pipeline.sensing.figures import (estimators_figure, feedback_figure, mechan
                                       tensions_figure)
 from pipeline.sensing.loadcell_model import LoadCellArray, noise_grams
 from pipeline.sensing.params import twin_params
-from pipeline.sensing.twin import ESTIMATORS, TwinDynamics, TwinParams, TwinResult, simulate_twin
+from pipeline.sensing.modes import ESTIMATORS
+from pipeline.sensing.twin import TwinDynamics, TwinParams, TwinResult, simulate_twin
 
 log = logging.getLogger(__name__)
 MCAP_RATE_HZ = 20.0

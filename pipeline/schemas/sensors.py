@@ -13,7 +13,7 @@ from omegaconf import MISSING, DictConfig
 
 from pipeline.errors import finite, non_negative, positive, require
 from pipeline.keys import walk
-from pipeline.sensing.twin import FEEDBACKS, FEEDFORWARDS, FILTERS, PID_MODES
+from pipeline.sensing.modes import FEEDBACKS, FEEDFORWARDS, FILTERS, PID_MODES
 
 GROUP = "sensors"
 SOURCES = ("model", "twin")

@@ -18,7 +18,8 @@ import numpy as np
 
 from pipeline.rig.geometry import Rig
 from pipeline.sensing import evaluate as ev
-from pipeline.sensing.twin import ESTIMATORS, TwinParams, TwinResult
+from pipeline.sensing.modes import ESTIMATORS
+from pipeline.sensing.twin import TwinParams, TwinResult
 
 COMPARE = ((1.0, "loadcell"), (10.0, "loadcell"), (10.0, "fused"), (1.0, "fused"), (10.0, "oracle"))
 REGIME_RUNS = ((1.0, "loadcell"), (10.0, "loadcell"), (10.0, "fused"), (10.0, "oracle"))  # per regime (ablation)

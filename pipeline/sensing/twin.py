@@ -39,16 +39,11 @@ from pipeline.sensing.fk_estimate import elastic_projector, encoder_estimate
 from pipeline.sensing.kalman import (JointKalman, KalmanParams, PerCableKalman, encoder_tension_covariance,
                                      motor_accel_std)
 from pipeline.sensing.loadcell_model import LoadCellArray
+from pipeline.sensing.modes import ESTIMATORS, FEEDBACKS, FEEDFORWARDS, FILTERS, PID_MODES
 from pipeline.sensing.motor import GearMotor
 from pipeline.sensing.pid import Pid, PidGains, simc_pi
 
 log = logging.getLogger(__name__)
-
-FEEDBACKS = ("loadcell", "fused", "oracle")
-PID_MODES = ("simc", "fixed")
-FILTERS = ("per_cable", "joint")
-FEEDFORWARDS = ("kinematic", "none")
-ESTIMATORS = ("loadcell", "lowpass", "encoder", "complementary", "kalman_per_cable", "kalman_joint")
 
 
 @dataclass(frozen=True)

@@ -15,7 +15,7 @@ from pipeline.control.simulate import Landing, Reference, simulate
 from pipeline.errors import ConfigError
 from pipeline.control.yardstick import yardstick_si
 from tests.control.conftest import D0, params, sinusoid
-from tests.helpers import ROOT, one_error_line, run_pipeline
+from tests.helpers import ROOT, cli_error
 
 S = tuple(yardstick_si(ROOT / "data" / "paper" / "control.csv", "periodic"))   # Table 4.2, periodic (m, rad)
 MPC = params("mpc", horizon_s=0.3, node_dt_s=0.05, margin_weight=1e-4, rate_weight=1e-2, yardstick=S)
@@ -196,8 +196,8 @@ def test_a_horizon_longer_than_the_reference_is_refused(model):
     ("controller.node_dt_s=0.015", "controller.node_dt_s"),
 ])
 def test_cli_bad_input_is_one_line(tmp_path, override, key):
-    proc = run_pipeline("stages=[control]", "controller=mpc", override, cache_dir=tmp_path / "cache", timeout=120)
-    assert one_error_line(proc).startswith(f"{key}: ")
+    """Refused when the controller is built (not by the schema): the CLI's main() in this process."""
+    assert cli_error("stages=[control]", "controller=mpc", override, cache_dir=tmp_path / "cache").startswith(f"{key}: ")
 
 
 def test_comparison_figures_draw_every_run():

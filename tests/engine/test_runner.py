@@ -4,18 +4,31 @@ import os
 import shutil
 import subprocess
 import sys
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Any, Callable
 
 import pytest
 from omegaconf import OmegaConf
 
 from pipeline.errors import ConfigError
 from pipeline.runner import Stage, cache_key, code_digest, entry_problem, materialise, plan
+from tests.helpers import ROOT
+
+
+@dataclass(frozen=True)
+class FnStage(Stage):
+    """A stage given as a function (the registry's stages import their module when they run)."""
+
+    fn: Callable[[Any], dict] = lambda ctx: {"x": 1}
+
+    def run(self, ctx):
+        return self.fn(ctx)
 
 
 def make(name, needs=(), last=False, run=None):
-    return Stage(name, reads=("g",), needs=needs, run=run or (lambda ctx: {"x": 1}), module="stages.calibration",
-                 last=last)
+    return FnStage(name, reads=("g",), needs=needs, module="stages.calibration", last=last,
+                   **({"fn": run} if run else {}))
 
 
 KNOWN = {s.name: s for s in [make("a"), make("b", ("a",)), make("c", ("b",)), make("d"), make("z", last=True)]}
@@ -71,7 +84,7 @@ def test_code_digest_is_the_source_of_the_module_and_what_it_imports(tmp_path):
 
 
 def _stage(tmp_path, fn):
-    return Stage("s", ("g",), (), fn, "stages.calibration")
+    return FnStage("s", ("g",), (), "stages.calibration", fn=fn)
 
 
 def test_entry_is_sealed_reused_and_tamper_detected(tmp_path, caplog):
@@ -137,3 +150,32 @@ def test_on_request_stages_run_only_when_named():
     assert known["design"].on_request
     assert "design" not in [s.name for s in plan([], known)]
     assert [s.name for s in plan(["design"], known)] == ["design", "report"]
+
+
+def test_registry_reads_every_stage_without_importing_it():
+    """Listing the stages imports none of them (a process imports only the stages it runs), and the list equals
+    what the ``@stage`` decorators receive when the modules are imported (a recording decorator in their place)."""
+    probe = """if True:
+        import importlib, json, sys
+        import pipeline.runner as r
+        known = r.registry()
+        before = sorted(m for m in sys.modules if m.startswith("stages."))
+        seen = {}
+        def record(name, reads=(), needs=(), **flags):
+            def mark(fn):
+                seen[name] = [list(reads), list(needs), flags, fn.__module__, fn.__name__]
+                return fn
+            return mark
+        r.stage = record
+        for name in {s.module for s in known.values()}:
+            importlib.import_module(name)
+        listed = {n: [list(s.reads), list(s.needs), {k: getattr(s, k) for k in ("cached", "last", "on_request")
+                                                     if getattr(s, k) != {"cached": True}.get(k, False)},
+                      s.module, s.function] for n, s in known.items()}
+        print(json.dumps([before, listed, seen]))"""
+    out = subprocess.run([sys.executable, "-c", probe], cwd=ROOT, capture_output=True, text=True, check=True)
+    before, listed, seen = json.loads(out.stdout)
+    assert before == []
+    files = sorted(p.stem for p in (ROOT / "stages").glob("*.py") if "@stage(" in p.read_text())
+    assert sorted(listed) == sorted(seen) == files
+    assert listed == seen

@@ -50,6 +50,7 @@ def check_store(tmp_path, cache):
         assert not list((tmp_path / f"run{i}").glob(".tmp-*"))
 
 
+@pytest.mark.slow
 def test_same_key_computed_once(tmp_path):
     cache, outs = run_together(tmp_path)
     status = statuses(outs)

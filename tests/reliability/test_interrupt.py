@@ -107,6 +107,7 @@ def test_kill_leaves_no_partial_entry(interrupted):
     assert stage not in {p.name for p in state["killed_complete"]}
 
 
+@pytest.mark.slow
 def test_rerun_reuses_upstream_and_recomputes_the_victim(interrupted):
     stage, base, _, rerun, state = interrupted
     finished_before = {e.parent.name for e in state["entries"]}
@@ -119,6 +120,7 @@ def test_rerun_reuses_upstream_and_recomputes_the_victim(interrupted):
     assert all(entry_problem(e) is None for e in harness.entries(base / "cache"))
 
 
+@pytest.mark.slow
 def test_rerun_equals_uninterrupted_run(interrupted):
     stage, base, _, _, _ = interrupted
     for name in [*registry()[stage].needs, stage]:

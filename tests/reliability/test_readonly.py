@@ -106,6 +106,7 @@ def in_full_disk(mount: Path, listing: Path, *overrides: str, cache: Path, run: 
     return proc, json.loads(listing.read_text())
 
 
+@pytest.mark.slow
 def test_disk_full_in_cache(tmp_path):
     cache = tmp_path / "cache"
     proc, left = in_full_disk(cache, tmp_path / "left.json", "stages=[calibration]", cache=cache, run=tmp_path / "run")
@@ -115,6 +116,7 @@ def test_disk_full_in_cache(tmp_path):
     assert not any(p.endswith("manifest.json") for p in left), left
 
 
+@pytest.mark.slow
 def test_disk_full_in_run_dir(tmp_path):
     """The entry (on a roomy disk) is sealed; the copy into the full run directory fails cleanly."""
     run = tmp_path / "run"

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from scipy.optimize import lsq_linear
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
@@ -17,22 +18,21 @@ W1 = preset("w1")
 points = arrays(np.float64, (4, 3), elements=st.floats(-1.0, 1.0, allow_nan=False))
 
 
-def brute_segment_distance(p1: np.ndarray, q1: np.ndarray, p2: np.ndarray, q2: np.ndarray) -> float:
-    t = np.linspace(0.0, 1.0, 801)
-    a = p1 + t[:, None] * (q1 - p1)
-    b = p2 + t[:, None] * (q2 - p2)
-    return float(np.min(np.linalg.norm(a[:, None] - b[None], axis=-1)))
+def lsq_segment_distance(p1: np.ndarray, q1: np.ndarray, p2: np.ndarray, q2: np.ndarray) -> float:
+    """min over s, t in [0, 1] of |p1 + s (q1 − p1) − p2 − t (q2 − p2)|: a bounded least-squares problem, solved
+    by scipy's BVLS (an exact active-set method), independent of the closed form under test."""
+    M = np.column_stack([q1 - p1, p2 - q2])
+    res = lsq_linear(M, p2 - p1, bounds=(0.0, 1.0), method="bvls", tol=1e-14)
+    return float(np.linalg.norm(M @ res.x - (p2 - p1)))
 
 
 @settings(max_examples=200, deadline=None)
 @given(points)
 @example(np.array([[7.9e-184, 1.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]]))  # two point segments
-def test_segment_distance_matches_brute_force(x: np.ndarray) -> None:
+def test_segment_distance_matches_bounded_least_squares(x: np.ndarray) -> None:
     p1, q1, p2, q2 = x
     d = segment_distance(p1, q1, p2, q2)
-    brute = brute_segment_distance(p1, q1, p2, q2)
-    assert d <= brute + 1e-12
-    assert brute - d <= 2.0 * 2.0 / 800 + 1e-9      # grid resolution of the brute force
+    assert abs(d - lsq_segment_distance(p1, q1, p2, q2)) <= 1e-9
     n1, n2 = np.linalg.norm(q1 - p1), np.linalg.norm(q2 - p2)
     if min(n1, n2) > 1e-6:                           # a line through a (near-)point segment is not defined
         assert line_distance(p1, (q1 - p1) / n1, p2, (q2 - p2) / n2) <= d + 1e-9
