@@ -5,8 +5,8 @@
 ``daqp`` (the default ``controller.solver``) is DAQP's own Python package (Arnström, Bemporad & Axehill 2022;
 the solver's author maintains it), called directly: one C call per solve, warm-started with the last solution's
 multipliers (``dual_start``: DAQP is a dual active-set method and starts from the working set they mark). The
-same solver through CasADi 3.8's ``daqp`` conic plugin costs 1.2 ms per MPC QP against 0.06 ms (72 variables,
-64 rows; ``python -m benchmarks.bench_mpc``), because that interface rebuilds DAQP's workspace on every call and
+same solver through CasADi 3.8's ``daqp`` conic plugin costs 1.0 ms per MPC QP against 0.09 ms (median; 72
+variables, 64 rows; ``python -m benchmarks.bench_mpc``), because that interface rebuilds DAQP's workspace on every call and
 never reads x0 or the multipliers (its ``daqp`` options take only DAQP's tolerances; ``warm_start`` is refused).
 
 The other solvers are CasADi conic plugins, each wrapped in one MX Function with a single packed input and output
@@ -43,8 +43,8 @@ import numpy as np
 log = logging.getLogger(__name__)
 
 PLUGINS = ("daqp", "qpoases", "osqp", "proxqp", "qrqp", "highs")
-"""The solvers: DAQP's package, then the conic plugins of CasADi 3.8 that solve these problems. Measured and left out: superscs (does not converge
-in 10⁴ iterations), ipqp (NaN on feasible tension-distribution QPs), hpipm (needs an OCP structure);
+"""The solvers: DAQP's package, then the conic plugins of CasADi 3.8 that solve these problems. Measured and
+left out: superscs (does not converge in 10⁴ iterations), ipqp (NaN on feasible tension-distribution QPs), hpipm (needs an OCP structure);
 clarabel, cplex, gurobi, ooqp and sqic are not shipped or not licensed in this build."""
 
 _OPTIONS: dict[str, dict] = {
