@@ -44,8 +44,9 @@ log = logging.getLogger(__name__)
 
 PLUGINS = ("daqp", "qpoases", "osqp", "proxqp", "qrqp", "highs")
 """The solvers: DAQP's package, then the conic plugins of CasADi 3.8 that solve these problems. Measured and
-left out: superscs (does not converge in 10⁴ iterations), ipqp (NaN on feasible tension-distribution QPs), hpipm (needs an OCP structure);
-clarabel, cplex, gurobi, ooqp and sqic are not shipped or not licensed in this build."""
+left out: superscs (does not converge in 10⁴ iterations), ipqp (NaN on feasible tension-distribution QPs),
+hpipm (needs an OCP structure); clarabel, cplex, gurobi, ooqp and sqic are not shipped or not licensed in this
+build."""
 
 _OPTIONS: dict[str, dict] = {
     "daqp": {},
