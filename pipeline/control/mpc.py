@@ -273,11 +273,11 @@ class Mpc(TensionController):
         Ac[:, 6:, 6:] = avg(tm["dqd"])
         Phi, Gam, Gam1 = zoh4(Ac, T)
         G, G1 = Gam[:, :, 6:], Gam1[:, :, 6:]
-        ramp = lambda a: G @ avg(a) + G1 @ np.diff(a, axis=0)  # noqa: E731  (a linear along each interval)
+        # a linear along each interval, over the first len(a) − 1 intervals
+        ramp = lambda a: G[:len(a) - 1] @ avg(a) + G1[:len(a) - 1] @ np.diff(a, axis=0)  # noqa: E731
         Bd = ramp(tm["B"])
         w = ramp(tm["c"][:, :, None])[:, :, 0] + G @ self.observer.dhat
-        Bth = tm["B_theta"]
-        return Phi, Bd, w, G, G[0] @ (0.5 * (Bth[0] + Bth[1])) + G1[0] @ (Bth[1] - Bth[0])
+        return Phi, Bd, w, G, ramp(tm["B_theta"])[0]
 
     def condense(self, z0: np.ndarray, Phi: np.ndarray, Bd: np.ndarray, w: np.ndarray) -> tuple:
         """The pre-stabilised prediction τ_k = K z_k + E_k v: z_k = z̄_k + S_k v for k = 0..K (z̄ (K+1, 12),
