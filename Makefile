@@ -17,16 +17,17 @@ run: $(STAMP)
 	$(PY) -m pipeline $(ARGS)
 
 # The suite on every core (pytest-xdist; one file per worker, so a module's fixtures are built once), longest files
-# first (tests/conftest.py). `test`: every test but the long ones marked `slow`; `test-slow`: those (the SLURM cluster
-# sweeps first, their jobs running beside the other worker; real-process kills, the full fuzz, the stage runs at full
-# size). CI (.ci/run) runs both.
+# first (tests/conftest.py). `test`: every test but the long ones marked `slow`; `test-slow`: those (real-process
+# kills, the full fuzz, the stage runs at full size), then the SLURM cluster sweeps alone, so that their jobs get
+# both CPUs. CI (.ci/run) runs both.
 PYTEST := $(PY) -m pytest -n auto --dist loadfile --no-loadscope-reorder
 
 test: $(STAMP)
 	$(PYTEST) -m "not slow" $(PYTEST_ARGS)
 
 test-slow: $(STAMP)
-	$(PYTEST) -m slow $(PYTEST_ARGS)
+	$(PYTEST) -m "slow and not cluster" $(PYTEST_ARGS)
+	$(PY) -m pytest -m cluster $(PYTEST_ARGS)
 
 bench: $(STAMP)
 	$(PY) -m benchmarks

@@ -7,8 +7,8 @@ settings.load_profile("deterministic")
 
 def pytest_collection_modifyitems(config, items) -> None:  # type: ignore[no-untyped-def]
     """Longest first: files holding a ``cluster`` test, then files holding a ``slow`` one, then the rest (each file's
-    own order kept). With the Makefile's ``-n auto --dist loadfile --no-loadscope-reorder`` (``make test-slow``) one worker starts on
-    the SLURM sweeps (their jobs run beside the other worker) and no long file is left for the end."""
+    own order kept). With the Makefile's ``-n auto --dist loadfile --no-loadscope-reorder`` no long file is left
+    for the end of a worker's queue."""
     def rank(item) -> int:  # type: ignore[no-untyped-def]
         return 0 if item.get_closest_marker("cluster") else 1 if item.get_closest_marker("slow") else 2
 
