@@ -80,7 +80,7 @@ def _replay(plugin: str, problems: list[tuple], reference: list[np.ndarray] | No
         if reference is not None and res.ok:
             diff = max(diff, float(np.abs(res.z - reference[i]).max()))
     t = np.array(times)
-    return {"plugin": plugin + (" (CasADi)" if via_casadi else ""), "median": float(np.median(t)), "p99": float(np.percentile(t, 99)), "fails": fails,
+    return {"plugin": qp.label, "median": float(np.median(t)), "p99": float(np.percentile(t, 99)), "fails": fails,
             "diff": diff, "sols": sols}
 
 

@@ -83,7 +83,7 @@ def _replay(plugin: str, n: int, m: int, problems: list[tuple], via_casadi: bool
         same += bool(np.array_equal(a, b))
         if res["warm"].ok and res["cold"].ok:
             diff = max(diff, float(np.abs(a[:n - 1] - b[:n - 1]).max()))
-    return {"plugin": plugin + (" (CasADi)" if via_casadi else ""), **{f"{k}_{s}": float(f(np.array(v))) for k, v in us.items()
+    return {"plugin": qps["warm"].label, **{f"{k}_{s}": float(f(np.array(v))) for k, v in us.items()
                                  for s, f in (("median", np.median), ("p99", lambda t: np.percentile(t, 99)))},
             "fails_warm": fails["warm"], "fails_cold": fails["cold"], "same_pct": 100.0 * same / len(problems),
             "diff": diff, "it_warm": _iterations(plugin, n, m, problems, True, via_casadi),

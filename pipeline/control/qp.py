@@ -109,6 +109,11 @@ class DenseQP:
                      x0=x0, lam_x0=lx0, lam_a0=la0)
         self._fn = ca.Function("qp_packed", [packed], [ca.vertcat(sol["x"], sol["lam_x"], sol["lam_a"])])
 
+    @property
+    def label(self) -> str:
+        """The solver's name in the benchmarks' tables: the plugin, "daqp (CasADi)" for CasADi's daqp."""
+        return self.plugin if self.native or self.plugin != "daqp" else "daqp (CasADi)"
+
     def reset(self) -> None:
         """Forget the warm start."""
         self._z[:], self._lx[:], self._la[:] = 0.0, 0.0, 0.0

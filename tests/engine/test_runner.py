@@ -156,23 +156,21 @@ def test_registry_reads_every_stage_without_importing_it():
     """Listing the stages imports none of them (a process imports only the stages it runs), and the list equals
     what the ``@stage`` decorators receive when the modules are imported (a recording decorator in their place)."""
     probe = """if True:
-        import importlib, json, sys
+        import dataclasses, importlib, json, sys
         import pipeline.runner as r
         known = r.registry()
         before = sorted(m for m in sys.modules if m.startswith("stages."))
         seen = {}
         def record(name, reads=(), needs=(), **flags):
             def mark(fn):
-                seen[name] = [list(reads), list(needs), flags, fn.__module__, fn.__name__]
+                seen[name] = r.Stage(name, tuple(reads), tuple(needs), fn.__module__, fn.__name__, **flags)
                 return fn
             return mark
         r.stage = record
         for name in {s.module for s in known.values()}:
             importlib.import_module(name)
-        listed = {n: [list(s.reads), list(s.needs), {k: getattr(s, k) for k in ("cached", "last", "on_request")
-                                                     if getattr(s, k) != {"cached": True}.get(k, False)},
-                      s.module, s.function] for n, s in known.items()}
-        print(json.dumps([before, listed, seen]))"""
+        as_json = lambda stages: {n: dataclasses.asdict(s) for n, s in stages.items()}
+        print(json.dumps([before, as_json(known), as_json(seen)]))"""
     out = subprocess.run([sys.executable, "-c", probe], cwd=ROOT, capture_output=True, text=True, check=True)
     before, listed, seen = json.loads(out.stdout)
     assert before == []
