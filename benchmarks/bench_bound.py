@@ -38,7 +38,7 @@ from pipeline.control.params import params_from_dict
 from pipeline.control.plant import NX, Plant, PlatformModel, rk4_sx
 from pipeline.control.simulate import Landing, Reference, plant_mass, simulate
 from pipeline.control.yardstick import yardstick_si
-from pipeline.motion import generate
+from pipeline.motion.params import generate
 from pipeline.rig import rig_from_dict
 
 ITERATIONS = 5

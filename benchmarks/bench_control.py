@@ -24,12 +24,13 @@ from omegaconf import OmegaConf
 
 from pipeline.artifacts import ROOT
 from pipeline.config import register
-from pipeline.control import make_controller
+from pipeline.control.factory import make_controller
 from pipeline.control.params import params_from_dict
 from pipeline.control.plant import Plant, PlatformModel
 from pipeline.control.qp import DenseQP, available_plugins
 from pipeline.control.simulate import Reference, simulate
-from pipeline.motion import Trajectory, generate
+from pipeline.motion.params import generate
+from pipeline.motion.trajectory import Trajectory
 from pipeline.config import compose_group
 from pipeline.rig import rig_from_dict
 

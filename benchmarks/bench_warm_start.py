@@ -15,12 +15,12 @@ import logging
 import numpy as np
 
 from pipeline.config import compose_group
-from pipeline.control import make_controller
+from pipeline.control.factory import make_controller
 from pipeline.control.params import params_from_dict
 from pipeline.control.plant import Plant, PlatformModel
 from pipeline.control.qp import DenseQP, available_plugins
 from pipeline.control.simulate import Landing, Reference, simulate
-from pipeline.motion import generate
+from pipeline.motion.params import generate
 from pipeline.rig import rig_from_dict
 
 

@@ -20,10 +20,11 @@ from scipy.optimize import linprog  # noqa: E402
 
 from pipeline.config import compose_group  # noqa: E402
 from pipeline.rig import capacity, feasibility, rig_from_dict  # noqa: E402
+from pipeline.rig.conditions import COLUMNS  # noqa: E402
 from pipeline.rig.kinematics import structure_matrix  # noqa: E402
 from pipeline.rig.statics import gravity_wrench  # noqa: E402
 from pipeline.rig.trends import VARIANTS, variant  # noqa: E402
-from pipeline.rig.workspace import (COLUMNS, case_rotation, check_poses, grid_axes, map_cases,  # noqa: E402
+from pipeline.rig.workspace import (case_rotation, check_poses, grid_axes, map_cases,  # noqa: E402
                                     mesh_positions)
 from pipeline.schemas.workspace import table_3_1  # noqa: E402
 

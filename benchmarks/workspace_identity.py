@@ -20,7 +20,8 @@ import numpy as np
 from pipeline.config import compose_group
 from pipeline.rig import rig_from_dict
 from pipeline.rig.trends import VARIANTS, variant
-from pipeline.rig.workspace import COLUMNS, grid_axes, map_cases, mesh_positions
+from pipeline.rig.conditions import COLUMNS
+from pipeline.rig.workspace import grid_axes, map_cases, mesh_positions
 from pipeline.schemas.workspace import table_3_1
 
 PAPER_SET = ["static", "cable_cable", "cable_platform", "frame", "mesh", "floor"]

@@ -17,7 +17,7 @@ from hydra.types import RunMode
 from omegaconf import DictConfig, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
-from pipeline import config
+from pipeline import config, interrupt
 from pipeline.artifacts import ROOT, code_version, package_versions
 from pipeline.errors import PipelineError
 from pipeline.runner import run_stages
@@ -88,24 +88,9 @@ def _chain(exc: BaseException | None) -> list[BaseException]:
     return chain
 
 
-_SIGINT: list[int] = []
-"""Set by ``_on_sigint``: a Ctrl-C arrived (whatever exception it turned into on its way out)."""
-
-
-def _on_sigint(signum: int, frame) -> None:
-    """Remember the Ctrl-C, then raise KeyboardInterrupt as Python's default handler does.
-
-    A C extension can swallow the KeyboardInterrupt and raise something else without a cause: CasADi's SWIG
-    layer, interrupted while converting numpy arguments, raises NotImplementedError("Wrong number or type of
-    arguments"). The flag still identifies it.
-    """
-    _SIGINT.append(signum)
-    signal.default_int_handler(signum, frame)
-
-
 def _interrupted(exc: BaseException) -> bool:
     """Whether ``exc`` came from a Ctrl-C: one arrived, or a KeyboardInterrupt is in its cause chain."""
-    return bool(_SIGINT) or any(isinstance(err, KeyboardInterrupt) for err in _chain(exc))
+    return bool(interrupt.SIGNALS) or any(isinstance(err, KeyboardInterrupt) for err in _chain(exc))
 
 
 def one_line(exc: BaseException) -> str:
@@ -140,9 +125,10 @@ def main() -> None:
     os.environ["HYDRA_FULL_ERROR"] = "1"  # let errors reach us, so each is reported as one line
     logging.captureWarnings(True)  # numpy's RuntimeWarnings go to the run log, not to stderr beside the error
     config.register()
-    signal.signal(signal.SIGINT, _on_sigint)
+    signal.signal(signal.SIGINT, interrupt.on_sigint)
     try:
         app()
+        interrupt.check()  # a Ctrl-C swallowed after the last stage's check (e.g. in the report)
     except (KeyboardInterrupt, Exception) as exc:  # noqa: BLE001 - user errors become one line, bugs re-raised
         if isinstance(exc, KeyboardInterrupt) or _interrupted(exc):
             print("error: interrupted; completed stages stay cached, rerun to continue", file=sys.stderr)

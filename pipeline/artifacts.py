@@ -8,15 +8,17 @@ import subprocess
 from dataclasses import dataclass, field
 from importlib import metadata
 from pathlib import Path
-from typing import Any, Iterable, Iterator, TypeVar
+from typing import TYPE_CHECKING, Any, Iterable, Iterator, TypeVar
 
 import numpy as np
-import pandas as pd
 from omegaconf import DictConfig, OmegaConf
 
 from pipeline.errors import DataError, StageError, require_finite
 from pipeline.keys import nonfinite
 from pipeline.mcap_log import McapLog
+
+if TYPE_CHECKING:  # pandas (0.3 s to import) only where a table is read: a cached stage never is
+    import pandas as pd
 
 log = logging.getLogger(__name__)
 T = TypeVar("T")
@@ -79,6 +81,8 @@ class StageContext:
         return read_mcap(self.input(stage) / f"{name or stage}.mcap")
 
     def read_table(self, stage: str, table: str) -> pd.DataFrame:
+        import pandas as pd
+
         path = self.input(stage) / f"{table}.parquet"
         try:
             return pd.read_parquet(path)

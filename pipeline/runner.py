@@ -28,6 +28,7 @@ from typing import Any, Callable
 from filelock import FileLock
 from omegaconf import DictConfig, OmegaConf
 
+from pipeline import interrupt
 from pipeline.artifacts import ROOT, StageContext, dump_json, load_json
 from pipeline.errors import ConfigError, DataError, PipelineError
 
@@ -326,6 +327,7 @@ def materialise(st: Stage, cfg: DictConfig, inputs: dict[str, Path], cache: Path
             try:
                 tmp.mkdir()
                 _compute(st, cfg, inputs, tmp, key)
+                interrupt.check()  # a Ctrl-C a C extension swallowed mid-stage: the result is not cached
                 _replace(tmp, entry)
             except OSError as exc:
                 raise write_error(exc, entry) from None

@@ -17,7 +17,7 @@ from pipeline.artifacts import ROOT
 from pipeline.design import compare, figures, search, space
 from pipeline.design.objectives import scaled_rotations
 from pipeline.errors import ConfigError
-from pipeline.motion import from_params
+from pipeline.motion.params import from_params
 from pipeline.rig import rig_from_dict
 from pipeline.rig.cube import variant as cube_variant
 from pipeline.rig.trends import VARIANTS

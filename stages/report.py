@@ -6,7 +6,7 @@ Writes ``<run dir>/report/{index.html,report.md}`` (figures beside them) and the
 """
 from __future__ import annotations
 
-from pipeline.report import build_run_report
+from pipeline.report.run_report import build_run_report
 from pipeline.report.rundir import read_run
 from pipeline.report.write import reports_root
 from pipeline.runner import StageContext, stage

@@ -16,9 +16,9 @@ from pipeline.artifacts import ROOT
 from pipeline.errors import StageError
 from pipeline.mcap_log import pose as fox_pose
 from pipeline.mcap_log import stamp
-from pipeline.motion import DOFS, generate
 from pipeline.motion.figures import envelope_figure, motion_figure
-from pipeline.motion.params import RANGE_KEYS
+from pipeline.motion.names import DOFS, RANGE_KEYS
+from pipeline.motion.params import generate
 from pipeline.motion.sampling import decimation
 from pipeline.motion.trajectory import Trajectory, intervals
 from pipeline.report.paper import applies, load_paper

@@ -57,6 +57,7 @@ def main_in_process(args: list[str]) -> subprocess.CompletedProcess[str]:
     logger's handlers, the module's failure lists) is restored afterwards.
     """
     from pipeline import __main__ as cli
+    from pipeline import interrupt
 
     root = logging.getLogger()
     saved = (sys.argv, signal.getsignal(signal.SIGINT), os.environ.get("HYDRA_FULL_ERROR"), root.handlers[:],
@@ -64,7 +65,7 @@ def main_in_process(args: list[str]) -> subprocess.CompletedProcess[str]:
     out, err = io.StringIO(), io.StringIO()
     status = 0
     cli._FAILED.clear()
-    cli._SIGINT.clear()
+    interrupt.SIGNALS.clear()
     sys.argv = ["pipeline", *args]
     try:
         with contextlib.chdir(ROOT), contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
@@ -91,7 +92,7 @@ def main_in_process(args: list[str]) -> subprocess.CompletedProcess[str]:
         root.handlers[:] = handlers
         root.setLevel(level)
         cli._FAILED.clear()
-        cli._SIGINT.clear()
+        interrupt.SIGNALS.clear()
     return subprocess.CompletedProcess(["python", "-m", "pipeline", *args], status, out.getvalue(), err.getvalue())
 
 

@@ -39,7 +39,8 @@ log = logging.getLogger(__name__)
 JOBS_FILE = "slurm_jobs.json"
 ACTIVE = {"PENDING", "CONFIGURING", "RUNNING", "COMPLETING", "SUSPENDED", "REQUEUED", "REQUEUE_HOLD",
           "REQUEUE_FED", "RESIZING", "SIGNALING", "STAGE_OUT", "STOPPED", "RESV_DEL_HOLD"}
-POLL_S = 2.0
+POLL_S = 2.0         # squeue at most this often while a job has not written its result
+RESULT_POLL_S = 0.25  # result files looked for this often (a stat each)
 RESULT_WAIT_S = 60.0  # a COMPLETED job's result file may show up late on NFS (attribute caching)
 COMMAND_TIMEOUT_S = 60
 
@@ -101,11 +102,18 @@ def queue_rows(user: str) -> dict[str, dict[str, str]] | None:
 
 def wait(jobs: Sequence[Any]) -> dict[str, dict[str, str]]:
     """Wait until no job is active in ``squeue`` (or, if squeue does not answer, each has its result file);
-    return the last row seen of each job."""
+    return the last row seen of each job. squeue is asked every POLL_S, and at once when every pending job
+    has written its result file (looked for every RESULT_POLL_S): the sweep goes on as its last job ends."""
     user = getpass.getuser()
     last: dict[str, dict[str, str]] = {}
     pending = {job.job_id: job for job in jobs}
+    asked = -POLL_S
     while pending:
+        results = all(job.paths.result_pickle.exists() for job in pending.values())
+        if not results and time.monotonic() - asked < POLL_S:
+            time.sleep(RESULT_POLL_S)
+            continue
+        asked = time.monotonic()
         rows = queue_rows(user)
         for job_id, job in list(pending.items()):
             row = None if rows is None else rows.get(job_id)
@@ -115,7 +123,7 @@ def wait(jobs: Sequence[Any]) -> dict[str, dict[str, str]]:
                     row is None or row["state"].split()[0] not in ACTIVE)):
                 del pending[job_id]
         if pending:
-            time.sleep(POLL_S)
+            time.sleep(RESULT_POLL_S)
     return last
 
 

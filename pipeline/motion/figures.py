@@ -8,7 +8,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.figure import Figure
 
-from pipeline.motion.params import RANGE_KEYS
+from pipeline.motion.names import RANGE_KEYS
 from pipeline.motion.trajectory import Trajectory
 
 

@@ -20,12 +20,12 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import integrate, special
 
-KINDS = ("bretschneider", "jonswap")
+from pipeline.motion.names import SPECTRA
 
 
 @dataclass(frozen=True)
 class WaveSpectrum:
-    """A point spectrum: ``kind`` in :data:`KINDS`, H_s (m), modal period T_p (s), JONSWAP peak factor γ."""
+    """A point spectrum: ``kind`` in :data:`~pipeline.motion.names.SPECTRA`, H_s (m), modal period T_p (s), JONSWAP peak factor γ."""
 
     kind: str
     hs: float
@@ -33,8 +33,8 @@ class WaveSpectrum:
     gamma: float
 
     def __post_init__(self) -> None:
-        if self.kind not in KINDS:
-            raise ValueError(f"WaveSpectrum.kind: {self.kind!r} not in {KINDS}")
+        if self.kind not in SPECTRA:
+            raise ValueError(f"WaveSpectrum.kind: {self.kind!r} not in {SPECTRA}")
         if not (self.hs > 0 and self.tp > 0 and self.gamma >= 1):
             raise ValueError(f"WaveSpectrum: need hs > 0, tp > 0, gamma >= 1, got {self}")
 

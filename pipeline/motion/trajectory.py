@@ -6,7 +6,8 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-DOFS = ("surge", "sway", "heave", "roll", "pitch", "yaw")
+from pipeline.motion.names import DOFS
+
 POSE_COLS = ("x", "y", "z", "roll", "pitch", "yaw")
 VEL_COLS = ("vx", "vy", "vz", "vroll", "vpitch", "vyaw")
 ACC_COLS = ("ax", "ay", "az", "aroll", "apitch", "ayaw")

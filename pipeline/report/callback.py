@@ -8,6 +8,9 @@ Registered in ``conf/config.yaml``::
           _target_: pipeline.report.callback.SweepReport
 
 Writes ``<sweep dir>/report/index.html`` + ``report.md`` and a copy in ``<report.dir>/<sweep name>/``.
+
+Every job of a sweep unpickles this callback (Hydra's context travels with the launcher), so the report's
+plotting (:mod:`pipeline.report.sweep`, matplotlib: ~0.6 s) is imported in ``on_multirun_end`` only.
 """
 from __future__ import annotations
 
@@ -18,7 +21,6 @@ from typing import Any
 from hydra.experimental.callback import Callback
 from omegaconf import DictConfig
 
-from pipeline.report import build_sweep_report
 from pipeline.report.write import reports_root
 
 log = logging.getLogger(__name__)
@@ -35,6 +37,8 @@ class SweepReport(Callback):
         self.sweep_dir = Path(str(config.hydra.sweep.dir)).resolve()
 
     def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
+        from pipeline.report.sweep import build_sweep_report
+
         sweep_dir = self.sweep_dir or Path(str(config.hydra.sweep.dir)).resolve()
         if not sweep_dir.is_dir():
             log.warning("sweep report skipped: %s does not exist (no job ran)", sweep_dir)

@@ -8,9 +8,10 @@ from typing import Any
 import yaml
 
 from pipeline.report.doc import Code, Details, Document, Figure, Heading, Inline, Link, Para, Table, Tag, anchor
-from pipeline.report.paper import Comparison, comparisons, load_paper, paper_file
-from pipeline.report.rundir import RunInfo, StageRun
+from pipeline.report.paper import PAPER_DIR, Comparison, comparisons, load_paper, paper_file
+from pipeline.report.rundir import RunInfo, StageRun, read_run
 from pipeline.report.values import flatten, fmt, fmt_signed
+from pipeline.report.write import write_document
 
 STATUS_CLASS = {"matches": "good", "beats target": "good", "differs": "warn", "misses target": "bad",
                 "not computed": "bad", "by construction": "info", "chosen to match": "info"}
@@ -182,3 +183,12 @@ def build_run_document(run: RunInfo, paper_dir: Path, max_rows: int = 400) -> tu
             Details("composed config (.hydra/config.yaml)",
                     [Code(yaml.safe_dump(run.config, sort_keys=False) if run.config else "(missing)", "yaml")]))
     return doc, summaries
+
+
+def build_run_report(run_dir: Path, out_dirs: list[Path], paper_dir: Path = PAPER_DIR, embed: bool = False,
+                     max_rows: int = 400) -> dict[str, Any]:
+    """Write the report of ``run_dir`` into each of ``out_dirs``; return its summary."""
+    run = read_run(run_dir)
+    doc, stages = build_run_document(run, paper_dir, max_rows)
+    pages = [write_document(doc, out, embed) for out in out_dirs]
+    return {"name": run.name, "stages": stages, "pages": [str(p) for p in pages]}

@@ -42,9 +42,10 @@ class RunInfo:
 
 
 def read_yaml(path: Path) -> Any:
-    """A YAML file's content, None if the file is absent."""
+    """A YAML file's content, None if the file is absent (libyaml's safe loader where PyYAML has it: the same
+    values, ~10× faster on a sweep's configs)."""
     try:
-        return yaml.safe_load(path.read_text())
+        return yaml.load(path.read_text(), Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
     except FileNotFoundError:
         return None
     except yaml.YAMLError as exc:

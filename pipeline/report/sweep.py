@@ -13,6 +13,7 @@ Table 3.2 regenerated entirely, each cell "ours (paper)".
 from __future__ import annotations
 
 import re
+import tempfile
 from collections import Counter
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -26,10 +27,11 @@ import numpy as np
 
 from pipeline.artifacts import load_json
 from pipeline.report.doc import Code, Details, Document, Figure, Heading, Link, Para, Table, Tag, anchor
-from pipeline.report.paper import Comparison, PaperRow, applies, compare, load_paper, paper_file
+from pipeline.report.paper import PAPER_DIR, Comparison, PaperRow, applies, compare, load_paper, paper_file
 from pipeline.report.rundir import RunInfo, StageRun, is_run_dir, read_run, read_yaml
 from pipeline.report.run_report import STATUS_CLASS, status_counts
 from pipeline.report.values import flatten, fmt, fmt_signed, is_number, lookup
+from pipeline.report.write import write_document
 
 MAX_PLOTS = 12         # metrics per comparison figure
 MAX_PLAIN_METRICS = 40  # rows of the cross-job table of a stage without paper values
@@ -228,7 +230,7 @@ def pivot_figure(p: Pivot, path: Path) -> Path:
     sc.set_title("ours vs paper", fontsize=10)
     sc.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(path, dpi=110, bbox_inches="tight")
+    fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
 
@@ -294,7 +296,7 @@ def stage_figure(stage: str, rows: list[PaperRow], runs: list[tuple[Job, StageRu
         ax.axis("off")
     fig.suptitle(f"{stage}: ours per job (bars) and the paper (black marks)", fontsize=10)
     fig.tight_layout()
-    fig.savefig(path, dpi=100, bbox_inches="tight")
+    fig.savefig(path, dpi=100)
     plt.close(fig)
     return path
 
@@ -381,3 +383,13 @@ def build_sweep_document(sweep: Sweep, paper_dir: Path, plots_dir: Path) -> tupl
             Details("every job's .hydra/overrides.yaml",
                     [Table(["job", "overrides"], [[str(j.num), ", ".join(j.run.overrides)] for j in sweep.jobs])]))
     return doc, summary
+
+
+def build_sweep_report(sweep_dir: Path, out_dirs: list[Path], paper_dir: Path = PAPER_DIR,
+                       embed: bool = False) -> dict[str, Any]:
+    """Write the sweep report of ``sweep_dir`` into each of ``out_dirs``; return its summary."""
+    sweep = read_sweep(sweep_dir)
+    with tempfile.TemporaryDirectory(prefix="sweep-plots-") as plots:
+        doc, summary = build_sweep_document(sweep, paper_dir, Path(plots))
+        pages = [write_document(doc, out, embed) for out in out_dirs]
+    return {**summary, "pages": [str(p) for p in pages]}

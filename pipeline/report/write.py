@@ -7,7 +7,6 @@ from pathlib import Path
 from pipeline.errors import PipelineError
 from pipeline.report import to_html, to_markdown
 from pipeline.report.doc import Document
-from pipeline.report.paper import PAPER_DIR
 
 ROOT = Path(__file__).resolve().parents[2]
 """The project root (``report.dir`` and ``data/paper`` are relative to it)."""

@@ -16,6 +16,7 @@ import numpy as np
 
 from pipeline.rig.capacity import capacity_margin, wrench_closure
 from pipeline.rig.collision import CollisionScene, frame_members
+from pipeline.rig.conditions import CAPACITY, COLUMNS, CONDITIONS, CONTACTS, PAPER_CONDITIONS
 from pipeline.rig.feasibility import TensionSpace, feasible_in, free_cables, tension_space
 from pipeline.rig.geometry import Rig
 from pipeline.rig.interference import (GAP_M, TOUCH_M, TRIM_M, box_box_slack, cable_cable, cable_pairs, cable_platform,
@@ -30,22 +31,6 @@ CHUNK = 16384
 
 KEYS = ("static", "wrench", "cable_cable", "line_cable_cable", "cable_platform", "frame", "mesh", "floor", "feasible")
 """Boolean verdicts :func:`check_poses` returns by default (frame/mesh False where not checked)."""
-
-CONDITIONS = ("static", "wrench_feasible", "wrench_closure", "cable_cable", "cable_platform", "frame", "mesh",
-              "floor")
-"""Conditions a pose can be asked to meet (``conditions=``). The first three are True when met; the contact
-checks (CONTACTS) are True where the pose *fails* them (contact / below the floor)."""
-
-CONTACTS = ("cable_cable", "cable_platform", "frame", "mesh", "floor")
-
-PAPER_CONDITIONS = ("static", "cable_cable", "cable_platform", "frame", "mesh")
-"""The seed's feasibility (Fig. 3.7): tau >= 0 exists and no interference (plus "floor" when ``floor=True``)."""
-
-CAPACITY = ("wrench_feasible", "capacity_margin", "wrench_closure")
-"""Computed only when asked for (``conditions`` or ``evaluate``): one facet enumeration each per pose."""
-
-COLUMNS = CONDITIONS + ("capacity_margin", "line_cable_cable", "wrench")
-"""Everything :func:`check_poses` can compute (``evaluate``)."""
 
 
 def grid_axes(bounds: np.ndarray, step: float | np.ndarray, kind: str = "cells") -> tuple[np.ndarray, ...]:

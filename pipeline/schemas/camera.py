@@ -11,7 +11,7 @@ from typing import Any
 
 from omegaconf import MISSING, DictConfig, OmegaConf
 
-from pipeline.motion.params import check as check_trajectory
+from pipeline.motion.check import check as check_trajectory
 from pipeline.errors import finite, in_range, non_negative, positive, require
 from pipeline.keys import walk
 

@@ -11,7 +11,7 @@ from typing import Optional
 
 from omegaconf import MISSING, DictConfig, OmegaConf
 
-from pipeline.motion import check
+from pipeline.motion.check import check
 
 GROUP = "trajectory"
 

@@ -11,6 +11,7 @@ from omegaconf import MISSING, DictConfig, ListConfig
 from pipeline.artifacts import ROOT
 from pipeline.errors import non_negative, positive, require
 from pipeline.report.paper import seed_table
+from pipeline.rig.conditions import COLUMNS, CONDITIONS
 
 GROUP = "workspace"
 
@@ -37,8 +38,8 @@ class Schema:
     axis_steps_m: Any = MISSING     # [sx, sy, sz] per-axis spacing overriding grid_step_m; null: grid_step_m
     max_poses: int = MISSING        # largest grid per case
     euler: str = MISSING            # rpy: cases are [roll, pitch, yaw] (R = Rz Ry Rx); xyz: CASPR's R = Rx Ry Rz
-    conditions: list[str] = MISSING # conditions ANDed into "feasible" (pipeline.rig.workspace.CONDITIONS)
-    columns: list[str] = MISSING    # further conditions/columns computed and written (pipeline.rig.workspace.COLUMNS)
+    conditions: list[str] = MISSING # conditions ANDed into "feasible" (pipeline.rig.conditions.CONDITIONS)
+    columns: list[str] = MISSING    # further conditions/columns computed and written (pipeline.rig.conditions.COLUMNS)
     floor: bool = MISSING           # the platform may not go below the rig's floor plane (needs rig floor_z)
     required_wrench: list[float] = MISSING  # half-widths [Fx, Fy, Fz, Mx, My, Mz] (N, N m) around gravity
     refine: bool = MISSING          # coarse grid refined where feasibility changes
@@ -64,7 +65,6 @@ def _num(v: Any) -> bool:
 def validate(cfg: DictConfig) -> None:
     """Meaning of the workspace subtree. (grid_step_m vs the frame size is checked by the stage.)"""
     positive(cfg, GROUP, "grid_step_m")
-    from pipeline.rig.workspace import COLUMNS, CONDITIONS   # physics constants only (numpy)
     if cfg.bounds_m is not None:
         ok = isinstance(cfg.bounds_m, ListConfig) and len(cfg.bounds_m) == 3 and all(
             isinstance(r, ListConfig) and len(r) == 2 and all(_num(v) for v in r) for r in cfg.bounds_m)

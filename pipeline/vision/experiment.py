@@ -21,7 +21,7 @@ from typing import Any, Callable, Mapping
 import numpy as np
 import pandas as pd
 
-from pipeline.motion import from_params
+from pipeline.motion.params import from_params
 from pipeline.motion.sampling import decimation
 from pipeline.vision.camera import Camera, camera_from_fov
 from pipeline.vision.deck import Deck, deck_from_diameter

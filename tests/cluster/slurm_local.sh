@@ -76,7 +76,8 @@ ReturnToService=2
 SchedulerType=sched/backfill
 SchedulerParameters=sched_interval=2
 MinJobAge=600
-KillWait=5
+# SIGKILL 1 s after SIGTERM for a cancelled job (submitit's jobs ignore SIGTERM: a longer wait only delays)
+KillWait=1
 InactiveLimit=0
 NodeName=$HOST NodeAddr=127.0.0.1 CPUs=$CPUS RealMemory=$mem_mb State=UNKNOWN
 PartitionName=local Nodes=$HOST Default=YES MaxTime=INFINITE State=UP
@@ -89,7 +90,11 @@ EOF
   CHANGED=1
 }
 
-node_state() { sinfo -h -N -n "$HOST" -o %T 2>/dev/null | head -1 || true; }
+# no slurmctld on this host: no state (sinfo would wait MessageTimeout, 10 s, for an answer)
+node_state() {
+  running "$RUN/slurmctld.pid" || pgrep -x slurmctld >/dev/null || return 0
+  sinfo -h -N -n "$HOST" -o %T 2>/dev/null | head -1 || true
+}
 
 up() {
   install
@@ -104,8 +109,7 @@ up() {
     fi
   fi
   if ((CHANGED)); then  # a new slurm.conf: restart what runs on the old one
-    stop slurmd
-    stop slurmctld
+    stop slurmd slurmctld
   fi
   running "$RUN/slurmctld.pid" || slurmctld
   running "$RUN/slurmd.pid" || slurmd
@@ -121,22 +125,24 @@ up() {
   die "node $HOST not idle after ${WAIT_S} s (state: ${state:-no answer}); see $LOG/slurmctld.log and $LOG/slurmd.log"
 }
 
-stop() {  # stop <daemon>: by its pid file, waiting until it is gone
-  local pidfile=$RUN/$1.pid pid
-  running "$pidfile" || { rm -f "$pidfile"; return 0; }
-  pid=$(cat "$pidfile")
-  kill "$pid"
-  for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.2; done
-  kill -0 "$pid" 2>/dev/null && kill -9 "$pid"
-  rm -f "$pidfile"
+stop() {  # stop <daemon>...: signal them all, then wait until each is gone (SIGKILL after 10 s)
+  local pids=() d pid
+  for d in "$@"; do
+    if running "$RUN/$d.pid"; then pids+=("$(cat "$RUN/$d.pid")"); kill "${pids[-1]}"; fi
+    rm -f "$RUN/$d.pid"
+  done
+  for pid in "${pids[@]}"; do
+    for _ in $(seq 100); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+    kill -0 "$pid" 2>/dev/null && kill -9 "$pid"
+  done
+  return 0
 }
 
 down() {
   if running "$RUN/slurmctld.pid"; then
     scancel --user="$(id -un)" 2>/dev/null || true
   fi
-  stop slurmd
-  stop slurmctld
+  stop slurmd slurmctld
   stop munged
   echo "slurm_local: down"
 }

@@ -3,7 +3,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from pipeline.control import make_controller
+from pipeline.control.factory import make_controller
 from pipeline.control import metrics as M
 from pipeline.control.plant import Plant
 from pipeline.control.simulate import simulate

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from pipeline.control import make_controller
+from pipeline.control.factory import make_controller
 from pipeline.control.plant import Plant
 from pipeline.control.simulate import Landing, simulate
 from pipeline.rig.statics import min_std_tensions

@@ -4,7 +4,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from pipeline.control import make_controller
+from pipeline.control.factory import make_controller
 from pipeline.control.es_clf_qp import care_clf
 from pipeline.control.plant import Plant
 from pipeline.control.qp import QPResult

@@ -5,7 +5,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from pipeline.control import make_controller
+from pipeline.control.factory import make_controller
 from pipeline.control import metrics as M
 from pipeline.control.base import pose_error
 from pipeline.control.mpc import node_map, node_weights, zoh4

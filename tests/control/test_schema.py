@@ -76,7 +76,7 @@ def test_landing_validation():
 
 
 def test_factory_builds_each_kind(model):
-    from pipeline.control import make_controller
+    from pipeline.control.factory import make_controller
     from tests.control.conftest import D0, params
 
     for kind in controller.KINDS:

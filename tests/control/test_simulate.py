@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from pipeline.control import make_controller
+from pipeline.control.factory import make_controller
 from pipeline.control import metrics as M
 from pipeline.control.base import StepInfo, TensionController, pose_error
 from pipeline.control.plant import Plant

@@ -11,7 +11,7 @@ from omegaconf import OmegaConf
 from pipeline.artifacts import ROOT
 from pipeline.design import search, space
 from pipeline.design.objectives import scaled_rotations
-from pipeline.motion import from_params
+from pipeline.motion.params import from_params
 from pipeline.rig.cube import cube_rig
 from pipeline.rig.workspace import grid_positions
 

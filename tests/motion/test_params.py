@@ -4,7 +4,7 @@ from omegaconf import OmegaConf
 
 from pipeline.errors import ConfigError
 from pipeline.keys import walk
-from pipeline.motion import from_params, generate
+from pipeline.motion.params import from_params, generate
 from pipeline.schemas import trajectory as schema
 
 

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from pipeline.motion import from_params
+from pipeline.motion.params import from_params
 from pipeline.motion.periodic import PeriodicDof, periodic
 from tests.motion.conftest import load_preset
 

@@ -344,7 +344,7 @@ WORKSPACE = Meaning(
     rules={"grid_step_m": "num >0", "grid": "str choice=cells|nodes", "cases": "rows3 nonempty",
            # bounds_m: per axis [low, high] with low < high (m); null = the rig's frame box
            "bounds_m": "?rows2", "axis_steps_m": "?list3 >0", "max_poses": "int >=1", "euler": "str choice=rpy|xyz",
-           # conditions/columns: names from pipeline.rig.workspace.CONDITIONS / COLUMNS; floor needs a rig floor
+           # conditions/columns: names from pipeline.rig.conditions.CONDITIONS / COLUMNS; floor needs a rig floor
            "conditions": "any", "columns": "any", "floor": "bool", "required_wrench": "list6 >=0",
            "refine": "bool", "refine_levels": "int >=1",
            "fcl_sample": "int >=0", "seed": "int >=0", "frame_member_m": "num >=0", "meshes": "any",

@@ -17,6 +17,7 @@ import pandas as pd
 import pytest
 
 from pipeline.runner import entry_problem, registry
+from tests.helpers import run_in_process
 from tests.reliability import harness
 
 VICTIMS = [  # (stage, overrides keeping it a few seconds long), first registered one wins
@@ -193,10 +194,39 @@ def test_interrupt_swallowed_by_a_c_extension_is_recognised(monkeypatch):
     import signal
 
     from pipeline import __main__ as entry
+    from pipeline import interrupt
 
-    monkeypatch.setattr(entry, "_SIGINT", [])
+    monkeypatch.setattr(interrupt, "SIGNALS", [])
     swallowed = NotImplementedError("Wrong number or type of arguments for function 'Function_call'.")
     assert not entry._interrupted(swallowed)
     with pytest.raises(KeyboardInterrupt):
-        entry._on_sigint(signal.SIGINT, None)
+        interrupt.on_sigint(signal.SIGINT, None)
     assert entry._interrupted(swallowed)
+
+
+def test_interrupt_swallowed_mid_stage_keeps_the_stage_out_of_the_cache(tmp_path, monkeypatch):
+    """A Ctrl-C whose KeyboardInterrupt a C extension swallowed, so that the stage ran to its end (under load,
+    1 in 12 runs of test_keyboard_interrupt_is_one_line completed with exit 0): the run still exits 130 with
+    the one line, and the stage it hit is not cached."""
+    import stages.calibration
+    from pipeline import interrupt
+
+    computed = stages.calibration.run
+
+    def swallowing(ctx):
+        try:
+            interrupt.on_sigint(signal.SIGINT, None)
+        except KeyboardInterrupt:
+            pass  # as CasADi's SWIG layer does when it goes on with the next overload
+        return computed(ctx)
+
+    monkeypatch.setattr(stages.calibration, "run", swallowing)
+    cache = tmp_path / "cache"
+    proc = run_in_process("stages=[calibration]", cache_dir=cache, run_dir=tmp_path / "run")
+    assert proc.returncode == 130, proc.stderr[-2000:]
+    assert [line for line in proc.stderr.splitlines() if line.strip()] == [
+        "error: interrupted; completed stages stay cached, rerun to continue"], proc.stderr
+    assert harness.entries(cache, "calibration") == [] and harness.scratch(cache) == []
+    monkeypatch.undo()
+    assert run_in_process("stages=[calibration]", cache_dir=cache, run_dir=tmp_path / "again").returncode == 0
+    assert len(harness.entries(cache, "calibration")) == 1

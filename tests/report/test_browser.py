@@ -1,7 +1,8 @@
 """Generated reports in a real browser (headless Chromium): every image loads, no link is broken."""
 import pytest
 
-from pipeline.report import build_run_report, build_sweep_report
+from pipeline.report.run_report import build_run_report
+from pipeline.report.sweep import build_sweep_report
 from tests.report.browser import check_page, chromium
 from tests.report.fakes import DESIGNS, make_run, paper_csv, workspace_metrics, workspace_paper
 

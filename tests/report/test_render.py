@@ -2,7 +2,7 @@
 import base64
 import re
 
-from pipeline.report import build_run_report
+from pipeline.report.run_report import build_run_report
 from pipeline.report.rundir import read_run
 from tests.report.fakes import make_run, paper_csv
 from tests.report.linkcheck import broken_refs

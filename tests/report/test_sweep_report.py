@@ -4,7 +4,7 @@ import re
 
 import pytest
 
-from pipeline.report import build_sweep_report
+from pipeline.report.sweep import build_sweep_report
 from pipeline.report.sweep import read_sweep
 from tests.report.fakes import DESIGNS, TABLE_3_2, make_run, workspace_metrics, workspace_paper
 from tests.report.linkcheck import broken_refs

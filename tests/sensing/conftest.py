@@ -2,8 +2,9 @@
 import numpy as np
 import pytest
 
-from pipeline.control import Plant, PlatformModel, make_controller
-from pipeline.motion import from_params
+from pipeline.control.factory import make_controller
+from pipeline.control.plant import Plant, PlatformModel
+from pipeline.motion.params import from_params
 from pipeline.sensing.desired import model_profile
 from tests.control.conftest import params as controller_params
 from pipeline.sensing.loadcell_model import LoadCellArray, noise_grams

@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 from omegaconf import OmegaConf
 
-from pipeline.motion import from_params
+from pipeline.motion.params import from_params
 from pipeline.schemas.trajectory import Schema as TrajectorySchema
 from pipeline.vision.camera import project
 from pipeline.vision.estimator import estimate_paper
