@@ -25,7 +25,8 @@ from pipeline.motion.names import SPECTRA
 
 @dataclass(frozen=True)
 class WaveSpectrum:
-    """A point spectrum: ``kind`` in :data:`~pipeline.motion.names.SPECTRA`, H_s (m), modal period T_p (s), JONSWAP peak factor γ."""
+    """A point spectrum: ``kind`` in :data:`~pipeline.motion.names.SPECTRA`, H_s (m), modal period T_p (s),
+    JONSWAP peak factor γ."""
 
     kind: str
     hs: float

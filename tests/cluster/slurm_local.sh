@@ -76,8 +76,7 @@ ReturnToService=2
 SchedulerType=sched/backfill
 SchedulerParameters=sched_interval=2
 MinJobAge=600
-# SIGKILL 1 s after SIGTERM for a cancelled job (submitit's jobs ignore SIGTERM: a longer wait only delays)
-KillWait=1
+KillWait=5
 InactiveLimit=0
 NodeName=$HOST NodeAddr=127.0.0.1 CPUs=$CPUS RealMemory=$mem_mb State=UNKNOWN
 PartitionName=local Nodes=$HOST Default=YES MaxTime=INFINITE State=UP

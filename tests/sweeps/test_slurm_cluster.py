@@ -133,8 +133,10 @@ def test_sweep_report_lists_slurm_jobs(table_3_2):
 
 
 # --- one bad value, one cancelled job, the rerun ---------------------------------------------------
-# job 2 (1.5 cm, ~5 s of stage on this machine) is cancelled mid-stage: long enough for scancel to land
-BAD_AND_CANCELLED = ("rig=d0", "workspace.grid_step_m=0.02,-1,0.015", *COMMON[2:], "stages=[workspace]")
+# job 2 (1 cm, ~9 s of stage on this machine) is cancelled mid-stage. Its processes die ~3-7 s after scancel
+# (srun waits 3 s for the step, then SLURM kills it; submitit ignores SIGTERM): a 1.5 cm stage (~5 s) once
+# completed before that and was cached
+BAD_AND_CANCELLED = ("rig=d0", "workspace.grid_step_m=0.02,-1,0.01", *COMMON[2:], "stages=[workspace]")
 
 
 def _scancel_when_computing(proc: subprocess.Popen, job_dir: Path, timeout: float = 300) -> str:
@@ -174,7 +176,7 @@ def test_bad_value_reported_cancelled_job_listed(cancelled):
     md = (tmp / "cancel" / "report" / "report.md").read_text()
     assert "3 job(s): 1 cancelled, 1 failed, 1 ok" in md
     assert "### job 1: grid_step_m=-1 (failed)" in md and "workspace.grid_step_m: must be > 0, got -1" in md
-    assert "### job 2: grid_step_m=0.015 (cancelled)" in md
+    assert "### job 2: grid_step_m=0.01 (cancelled)" in md
     assert f"SLURM job {records[2]['job_id']} ended CANCELLED before its stages were done" in md
     rows = _jobs_rows(md)
     assert rows[0][2] == "ok" and rows[0][4] == "1/1"  # d0 at 2 cm: from the Table 3.2 sweep's cache
