@@ -92,7 +92,6 @@ class DenseQP:
         self._z = np.zeros(n)
         self._lx = np.zeros(n)
         self._la = np.zeros(m)
-        self._dual: np.ndarray | None = None          # daqp's dual_start: the last success's multipliers
         if self.native:
             self._daqp = dict(options or {})
             self.conic = None
@@ -117,7 +116,6 @@ class DenseQP:
     def reset(self) -> None:
         """Forget the warm start."""
         self._z[:], self._lx[:], self._la[:] = 0.0, 0.0, 0.0
-        self._dual = None
 
     def solve(self, H: np.ndarray, g: np.ndarray, A: np.ndarray, lba: np.ndarray, uba: np.ndarray,
               lbx: np.ndarray, ubx: np.ndarray) -> QPResult:
@@ -133,14 +131,14 @@ class DenseQP:
         ok = self._check(H, g, A, lba, uba, lbx, ubx, z, lx, la)
         if ok and self.warm_start:
             self._z, self._lx, self._la = z.copy(), lx.copy(), la.copy()
-            self._dual = out[n:].copy()
         return QPResult(z, lx, la, ok, solve_us, iterations)
 
     def _daqp_solve(self, H, g, A, lba, uba, lbx, ubx) -> tuple[np.ndarray, int]:
         """DAQP's package: the simple bounds are its first n constraints; multipliers in the order (λ_x, λ_a),
-        the sign convention of CasADi's (positive at an upper bound)."""
-        x, _, flag, info = daqp.solve(H, g, A, np.r_[ubx, uba], np.r_[lbx, lba], dual_start=self._dual,
-                                      **self._daqp)
+        the sign convention of CasADi's (positive at an upper bound). Warm-started from the last success's
+        multipliers (zeros before one: the same iterates as no start, bit for bit on 300 random QPs)."""
+        x, _, flag, info = daqp.solve(H, g, A, np.r_[ubx, uba], np.r_[lbx, lba],
+                                      dual_start=np.r_[self._lx, self._la], **self._daqp)
         if flag < 1:                                    # 1 optimal, 2 soft optimal; < 1 infeasible, cycling, ...
             log.debug("daqp failed: exit flag %d", flag)
             return np.full(2 * self.n + self.m, np.nan), int(info["iterations"])
