@@ -90,8 +90,8 @@ class DenseQP:
         self.n, self.m, self.plugin = n, m, plugin
         self.feas_tol, self.kkt_tol, self.warm_start = feas_tol, kkt_tol, warm_start
         self._z = np.zeros(n)
-        self._lx = np.zeros(n)
-        self._la = np.zeros(m)
+        self._lam = np.zeros(n + m)                    # the last success's multipliers (λ_x, λ_a); zeros before
+        self._lx, self._la = self._lam[:n], self._lam[n:]
         if self.native:
             self._daqp = dict(options or {})
             self.conic = None
@@ -115,7 +115,7 @@ class DenseQP:
 
     def reset(self) -> None:
         """Forget the warm start."""
-        self._z[:], self._lx[:], self._la[:] = 0.0, 0.0, 0.0
+        self._z[:], self._lam[:] = 0.0, 0.0
 
     def solve(self, H: np.ndarray, g: np.ndarray, A: np.ndarray, lba: np.ndarray, uba: np.ndarray,
               lbx: np.ndarray, ubx: np.ndarray) -> QPResult:
@@ -130,19 +130,19 @@ class DenseQP:
         z, lx, la = out[:n], out[n:2 * n], out[2 * n:]
         ok = self._check(H, g, A, lba, uba, lbx, ubx, z, lx, la)
         if ok and self.warm_start:
-            self._z, self._lx, self._la = z.copy(), lx.copy(), la.copy()
+            self._z[:], self._lam[:] = z, out[n:]
         return QPResult(z, lx, la, ok, solve_us, iterations)
 
     def _daqp_solve(self, H, g, A, lba, uba, lbx, ubx) -> tuple[np.ndarray, int]:
         """DAQP's package: the simple bounds are its first n constraints; multipliers in the order (λ_x, λ_a),
         the sign convention of CasADi's (positive at an upper bound). Warm-started from the last success's
         multipliers (zeros before one: the same iterates as no start, bit for bit on 300 random QPs)."""
-        x, _, flag, info = daqp.solve(H, g, A, np.r_[ubx, uba], np.r_[lbx, lba],
-                                      dual_start=np.r_[self._lx, self._la], **self._daqp)
+        x, _, flag, info = daqp.solve(H, g, A, np.concatenate((ubx, uba)), np.concatenate((lbx, lba)),
+                                      dual_start=self._lam, **self._daqp)
         if flag < 1:                                    # 1 optimal, 2 soft optimal; < 1 infeasible, cycling, ...
             log.debug("daqp failed: exit flag %d", flag)
             return np.full(2 * self.n + self.m, np.nan), int(info["iterations"])
-        return np.r_[x, info["lam"]], int(info["iterations"])
+        return np.concatenate((x, info["lam"])), int(info["iterations"])
 
     def _conic_solve(self, H, g, A, lba, uba, lbx, ubx) -> np.ndarray:
         data = np.concatenate([np.ravel(H, order="F"), g, np.ravel(A, order="F"), lba, uba, lbx, ubx, self._z,
