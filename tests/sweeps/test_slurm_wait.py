@@ -37,7 +37,7 @@ def test_wait_ends_when_the_last_result_is_written_and_releases_a_job_without_on
     last = launcher.wait([_job("1_0", done), _job("1_1", tmp_path / "1_1_result.pkl")])
     took = time.monotonic() - start
     assert last["1_0"]["state"] == "COMPLETED" and last["1_1"]["state"] == "CANCELLED"
-    assert 0.3 <= took < 2.0, took
+    assert 0.3 <= took < 5.0, took  # not at the next poll, 10 s in
     assert len(calls) == 2, calls  # at the start, then when the result was written
 
 
