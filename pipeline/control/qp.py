@@ -6,8 +6,9 @@
 the solver's author maintains it), called directly: one C call per solve, warm-started with the last solution's
 multipliers (``dual_start``: DAQP is a dual active-set method and starts from the working set they mark). The
 same solver through CasADi 3.8's ``daqp`` conic plugin costs 1.0 ms per MPC QP against 0.09 ms (median; 72
-variables, 64 rows; ``python -m benchmarks.bench_mpc``), because that interface rebuilds DAQP's workspace on every call and
-never reads x0 or the multipliers (its ``daqp`` options take only DAQP's tolerances; ``warm_start`` is refused).
+variables, 64 rows; ``python -m benchmarks.bench_mpc``), because that interface rebuilds DAQP's workspace on
+every call and never reads x0 or the multipliers (its ``daqp`` options take only DAQP's tolerances;
+``warm_start`` is refused).
 
 The other solvers are CasADi conic plugins, each wrapped in one MX Function with a single packed input and output
 so a solve costs one argument conversion each way; the previous primal/dual solution is passed as
@@ -21,10 +22,10 @@ x0/lam_x0/lam_a0. What each makes of it, measured on the 1 100 QPs of the defaul
   QPs warm against 0 cold).
 
 ``options`` are added to the solver's options (the MPC tightens DAQP's ``primal_tol``); ``via_casadi`` solves
-``daqp`` through CasADi's plugin instead (the benchmarks' comparison). ``warm_start=False`` passes zeros (no
-``dual_start`` for daqp): the cold baseline. ``conic`` is the CasADi conic itself (None for daqp): called directly
-(not through the packed function), its ``stats()`` give the plugin's iteration count; daqp reports its own in
-:attr:`QPResult.iterations`.
+``daqp`` through CasADi's plugin instead (the benchmarks' comparison). ``warm_start=False`` passes zeros (for
+daqp a zero ``dual_start``, the same iterates as none): the cold baseline. ``conic`` is the CasADi conic itself
+(None for daqp): called directly (not through the packed function), its ``stats()`` give the plugin's iteration
+count; daqp reports its own in :attr:`QPResult.iterations`.
 
 Success is judged from the returned point, the same way for every solver: finite, bounds and rows
 satisfied within ``feas_tol`` (scaled) and the KKT stationarity residual |H z + g + Aᵀλ_a + λ_x| within
@@ -91,7 +92,6 @@ class DenseQP:
         self.feas_tol, self.kkt_tol, self.warm_start = feas_tol, kkt_tol, warm_start
         self._z = np.zeros(n)
         self._lam = np.zeros(n + m)                    # the last success's multipliers (λ_x, λ_a); zeros before
-        self._lx, self._la = self._lam[:n], self._lam[n:]
         if self.native:
             self._daqp = dict(options or {})
             self.conic = None
@@ -146,7 +146,7 @@ class DenseQP:
 
     def _conic_solve(self, H, g, A, lba, uba, lbx, ubx) -> np.ndarray:
         data = np.concatenate([np.ravel(H, order="F"), g, np.ravel(A, order="F"), lba, uba, lbx, ubx, self._z,
-                               self._lx, self._la])
+                               self._lam])
         try:
             return np.asarray(self._fn(data)).ravel()
         except RuntimeError as exc:   # some plugins (qpOASES) raise on an infeasible problem
