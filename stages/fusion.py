@@ -36,7 +36,7 @@ log = logging.getLogger(__name__)
 @stage("fusion", reads=("rig", "sensors", "controller"), needs=("calibration", "trajectory"))
 def run(ctx: StageContext) -> dict:
     s, ccfg = ctx.cfg.sensors.as_dict(), ctx.cfg.controller
-    ts = twin_setup(ctx.cfg.rig, s, ctx.cfg.plain["rig"]["cable"], ctx.metrics("calibration"),
+    ts = twin_setup(ctx.cfg.rig, ctx.cfg.sensors, ctx.cfg.plain["rig"]["cable"], ctx.metrics("calibration"),
                     ctx.input("calibration") / "metrics.json", ctx.read_table("trajectory", "trajectory"),
                     ctx.input("trajectory") / "trajectory.parquet")
     rig, base = ts.rig, ts.base

@@ -35,8 +35,9 @@ def run(ctx: StageContext) -> dict[str, Any]:
         raise ConfigError(f"sensors.uncertain: sensors={s['name']} names no parameter to identify; use "
                           "sensors=paper_hardware (experiment=twin_identification)")
     rig_cable = ctx.cfg.plain["rig"]["cable"]
-    ts = twin_setup(ctx.cfg.rig, s, rig_cable, ctx.metrics("calibration"), ctx.input("calibration") / "metrics.json",
-                    ctx.read_table("trajectory", "trajectory"), ctx.input("trajectory") / "trajectory.parquet")
+    ts = twin_setup(ctx.cfg.rig, ctx.cfg.sensors, rig_cable, ctx.metrics("calibration"),
+                    ctx.input("calibration") / "metrics.json", ctx.read_table("trajectory", "trajectory"),
+                    ctx.input("trajectory") / "trajectory.parquet")
     tests: dict[tuple[float, float], tuple[np.ndarray, DesiredTensions]] = {}
 
     def test_at(scale: tuple[float, float]) -> tuple[np.ndarray, DesiredTensions]:

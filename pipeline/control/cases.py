@@ -8,16 +8,19 @@ largest excess, the commanded tensions' total variation Σ_k Σ_i |τ_i(k+1) −
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
+from matplotlib.figure import Figure
 
-from pipeline.control import config
+from pipeline.control import actuator, config, yardstick
 from pipeline.control.base import pose_error
 from pipeline.control.factory import make_controller
+from pipeline.control.figures import step_response_figure
 from pipeline.control.landing import Landing
 from pipeline.control.plant import Plant, PlatformModel
+from pipeline.control.plant_config import PlantConfig
 from pipeline.control.simulate import Reference, SimResult, simulate
 from pipeline.control.twin_loop import RigFeedback
 from pipeline.errors import ConfigError
@@ -25,6 +28,7 @@ from pipeline.rig.geometry import Rig
 from pipeline.sensing.dynamics import TwinDynamics
 from pipeline.sensing.hardware import PlantRun, run_plant
 from pipeline.sensing.loadcell_model import LoadCellArray
+from pipeline.sensing.setup import TwinPlant
 from pipeline.sensing.twin import TwinParams
 
 DOFS = ("surge_m", "sway_m", "heave_m", "roll_deg", "pitch_deg", "yaw_deg")
@@ -133,3 +137,65 @@ def twin_cases(compare: dict[str, config.Controller], rates: list[float], source
                 out.append({**case, "case": label})
                 traces[label] = (res.t, pose_error(res.pose[0], res.pose_ref))
     return out, traces
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """The comparison's top-level metrics (beside the run's own), its cases, their error traces (label -> (t, err))
+    and figures (name, figure, caption)."""
+
+    metrics: dict[str, Any]
+    cases: list[dict]
+    traces: dict[str, tuple[np.ndarray, np.ndarray]]
+    figures: list[tuple[str, Figure, str]]
+
+
+def twin_study(pcfg: PlantConfig, plant: TwinPlant, model: PlatformModel, ref: Reference, landing: Landing | None,
+               stick: np.ndarray, sensors: str, seed: int, rng: Callable[[], np.random.Generator]) -> Comparison:
+    """plant=twin: the actuator model from the twin's step responses (metrics, figure), then every compared
+    controller on the twin (:func:`twin_cases`); ``sensors`` the sensors option's name, ``seed`` its seed."""
+    rig, twin = model.rig, plant.base
+    test = actuator.step_test(rig, model, plant.dyn, twin, plant.loadcells, pcfg.step_amplitude_n,
+                              pcfg.step_duration_s, seed)
+    act = actuator.identify(test)
+    lag = actuator.lag_of(act)
+    fit, summary = np.column_stack([act.response(test.t, i) for i in range(rig.m)]), act.summary()
+    fig = step_response_figure(
+        test.t, test.tension, test.baseline, test.amplitudes, test.direction, fit,
+        f"twin sensors={sensors}: delay {summary['delay_s']:.3f} s, lag {summary['time_constant_s']:.3f} s, "
+        f"gain {summary['gain']:.3f}, largest rate {summary['slew_n_s']:.3g} N/s")
+    caption = (f"The twin's tension actuators: true tension change over the desired step ({test.amplitudes[0]:g} N "
+               f"solid, {test.amplitudes[1]:g} N dotted, along null(J)) and the fitted lag + delay (dashed)")
+    cases, traces = twin_cases(pcfg.compare, list(pcfg.update_hz), pcfg.state_source,
+                               [0.0, lag] if pcfg.preview else [0.0], rig, model, plant.dyn, twin, plant.loadcells,
+                               ref, landing, stick, rng)
+    per_cable = {k: getattr(act, k).tolist() for k in ("delay_s", "time_constant_s", "gain", "slew_n_s")}
+    drive = actuator.drive_limit(rig, twin, ref.pose, ref.t, test.baseline[0])
+    return Comparison({"actuator_model": {**summary, "preview_s": lag, "per_cable": per_cable,
+                                          "step_amplitudes_n": test.amplitudes.tolist()}, "drive": drive,
+                       "sensors": sensors}, cases, traces, [("actuator_steps", fig, caption)])
+
+
+def comparison(pcfg: PlantConfig, own: config.Controller, own_sim: SimResult, model: PlatformModel, ref: Reference,
+               landing: Landing | None, twin: TwinPlant | None, sensors: str, seed: int,
+               rng: Callable[[], np.random.Generator]) -> Comparison:
+    """Every compared controller on the ideal plant (:func:`ideal_cases`), then on ``twin`` if given
+    (:func:`twin_study`); the run's own case's plant keys and ``S_at_rest``, S of a platform that never moves (what
+    doing nothing scores)."""
+    rig = model.rig
+    stick = yardstick.to_si(yardstick.load(pcfg.yardstick_file, pcfg.yardstick_trajectory,
+                                           "plant.yardstick_file")[1])
+    case = ideal_case(own_sim, ref, rig, stick, own)
+    out: dict[str, Any] = {"plant": "ideal", "interface_hz": own.rate_hz, "state_source": "truth",
+                           "true_tension_violations": case["true_tension_violations"],
+                           "true_tension_excess_max_n": case["true_tension_excess_max_n"]}
+    cases, traces = ideal_cases(pcfg.compare, own, own_sim, rig, model, ref, landing, stick)
+    figures: list[tuple[str, Figure, str]] = []
+    if twin is not None:
+        study = twin_study(pcfg, twin, model, ref, landing, stick, sensors, seed, rng)
+        out["twin"] = study.metrics
+        cases, traces, figures = cases + study.cases, {**traces, **study.traces}, study.figures
+    out["cases"] = cases
+    at_rest = pose_error(np.tile(ref.pose[0], (len(ref.t), 1)), ref.pose)        # a platform that never moves
+    out["S_at_rest"] = float(np.sum(np.mean(at_rest ** 2, axis=0) / stick ** 2))
+    return Comparison(out, cases, traces, figures)

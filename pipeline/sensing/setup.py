@@ -1,9 +1,12 @@
-"""What the fusion and identify stages build before any twin runs: the rig's model, the calibrated load cells, the
+"""What the fusion, identify and control stages build before any twin runs: the twin of the sensors group on the rig
+(:func:`twin_plant`, the one check that the rig has the seed's load cells: its parameters, the calibrated load
+cells, the compiled tick) and, for fusion and identify (:func:`twin_setup`), the rig's model, the
 reference (the trajectory about home, scaled by ``sensors.motion_scale``), the configured twin's parameters and its
 compiled tick and elastic kinematics. Bad input raises the one-line ConfigError / DataError naming the key or file.
 """
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -17,12 +20,40 @@ from pipeline.motion.trajectory import Trajectory
 from pipeline.rig import Rig
 from pipeline.rig.kinematics import cable_lengths, rotation_rpy
 from pipeline.sensing.cable import stiffness
+from pipeline.sensing.config import Schema as SensorsConfig
 from pipeline.sensing.dynamics import TwinDynamics
 from pipeline.sensing.fk_estimate import ElasticFk
 from pipeline.sensing.hardware import scaled_reference
 from pipeline.sensing.loadcell_model import LoadCellArray, calibrated_loadcells
 from pipeline.sensing.params import twin_params
 from pipeline.sensing.twin import TwinParams
+
+
+@dataclass(frozen=True)
+class TwinPlant:
+    """The configured twin of the ``sensors`` group on a rig: its parameters ``base``, the calibrated load cells and
+    the compiled tick (pipeline/sensing/dynamics.py)."""
+
+    base: TwinParams
+    loadcells: LoadCellArray
+    dyn: TwinDynamics
+
+
+def twin_plant(rig: Rig, model: PlatformModel, sensors: SensorsConfig, rig_cable: Mapping[str, Any],
+               calibration: dict[str, Any], calibration_file: Path, caller: str, fix: str) -> TwinPlant:
+    """The :class:`TwinPlant` of ``sensors`` on ``rig`` (``model`` its platform) from the calibration stage's metrics
+    (its file named in errors); ``rig_cable`` the rig config's cable (E, d). A rig without one load cell per cable
+    in the seed's upper/lower groups: ConfigError starting with ``caller`` (the caller's key and what needs the
+    twin, e.g. ``plant.kind: twin``), ending with ``fix``."""
+    s = sensors.as_dict()
+    ids = s["loadcell"]["sensor_ids"]
+    if rig.m != len(ids) or set(rig.groups) != {"upper", "lower"}:
+        raise ConfigError(f"{caller} needs the seed's hardware, one load cell per cable ({len(ids)} in "
+                          f"sensors.loadcell.sensor_ids) in its upper/lower cable groups; rig {rig.name} has {rig.m} "
+                          f"cables and groups {sorted(rig.groups) or 'none'} — {fix}")
+    loadcells = calibrated_loadcells(calibration, calibration_file, s["loadcell"])
+    base = twin_params(s, rig_cable)
+    return TwinPlant(base, loadcells, TwinDynamics(rig, model, base.sim_dt, int(round(base.tick / base.sim_dt))))
 
 
 @dataclass(frozen=True)
@@ -42,32 +73,28 @@ class TwinSetup:
     fk: ElasticFk
 
 
-def twin_setup(rig: Rig, s: dict[str, Any], rig_cable: dict[str, Any], calibration: dict[str, Any],
+def twin_setup(rig: Rig, sensors: SensorsConfig, rig_cable: Mapping[str, Any], calibration: dict[str, Any],
                calibration_file: Path, trajectory: pd.DataFrame, trajectory_file: Path) -> TwinSetup:
-    """Build the :class:`TwinSetup` of ``sensors`` ``s`` (its plain dict) on ``rig`` from the calibration stage's
-    metrics and the trajectory stage's table (their files named in errors)."""
-    ids = s["loadcell"]["sensor_ids"]
-    if rig.m != len(ids) or set(rig.groups) != {"upper", "lower"}:
-        raise ConfigError(f"rig: the fusion experiment (sensors={s['name']}) needs one load cell per cable "
-                          f"({len(ids)} configured) and the paper's upper/lower cable groups, which its scores "
-                          f"compare with the seed; rig {rig.name} has {rig.m} cables and groups "
-                          f"{sorted(rig.groups) or 'none'} — run fusion on a cube-family rig (rig=d0 ...)")
+    """Build the :class:`TwinSetup` of ``sensors`` on ``rig`` (the fusion and identify stages) from the calibration
+    stage's metrics and the trajectory stage's table (their files named in errors)."""
     model = PlatformModel(rig)
-    loadcells = calibrated_loadcells(calibration, calibration_file, s["loadcell"])
+    plant = twin_plant(rig, model, sensors, rig_cable, calibration, calibration_file,
+                       f"rig: the fusion experiment (sensors={sensors.name})", "run fusion on a cube-family rig "
+                       "(rig=d0 ...)")
     try:
         traj = Trajectory.from_frame(trajectory)
     except (KeyError, ValueError) as exc:
         raise DataError(f"{trajectory_file}: {exc}") from None
     home = np.r_[rig.home, rig.home_rpy]
     ref1 = np.hstack([traj.pose + home, traj.vel, traj.acc])
-    ref = scaled_reference(ref1, home, float(s["motion_scale"]["translation"]), float(s["motion_scale"]["rotation"]))
+    scale = sensors.motion_scale
+    ref = scaled_reference(ref1, home, float(scale.translation), float(scale.rotation))
     if not np.all(np.isfinite(ref)):
         raise DataError(f"{trajectory_file}: non-finite samples")
-    base = twin_params(s, rig_cable)
+    base = plant.base
     k = stiffness(cable_lengths(rig, ref[:, :3], rotation_rpy(ref[:, 3:6])), base.cable.youngs_modulus,
                   base.cable.diameter, base.cable.series_compliance)
     if not np.all(np.isfinite(k)) or np.any(k <= 0):
         raise ConfigError(f"sensors.cable.series_compliance_m_per_n: gives a non-positive cable stiffness {k}; "
                           "check rig.cable.youngs_modulus_pa and rig.cable.diameter")
-    dyn = TwinDynamics(rig, model, base.sim_dt, int(round(base.tick / base.sim_dt)))
-    return TwinSetup(rig, model, loadcells, traj, home, ref1, ref, base, dyn, ElasticFk(rig))
+    return TwinSetup(rig, model, plant.loadcells, traj, home, ref1, ref, base, plant.dyn, ElasticFk(rig))
