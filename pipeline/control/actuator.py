@@ -20,6 +20,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 from scipy.optimize import least_squares
 
+from pipeline.control.lag_model import LagModel
 from pipeline.control.plant import PlatformModel
 from pipeline.rig.geometry import Rig
 from pipeline.rig.kinematics import cable_lengths, rotation_rpy
@@ -76,6 +77,15 @@ class ActuatorModel:
     def response(self, t: np.ndarray, i: int) -> np.ndarray:
         """The fitted y(t) of cable i."""
         return first_order(t, self.delay_s[i], self.time_constant_s[i], self.gain[i])
+
+    def lag_model(self) -> LagModel:
+        """The model a prediction uses (pipeline/control/lag_model.py): per-cable gain and lag, the median delay."""
+        return LagModel(self.gain.copy(), self.time_constant_s.copy(), float(np.median(self.delay_s)))
+
+    def realised_rate_max(self, span: np.ndarray) -> float:
+        """The fastest the fitted lag moves the true tension, max_i g_i Δ_i / T_i for desired steps Δ = ``span``
+        (m,) (the whole tension range: no command can do more), N/s."""
+        return float(np.max(self.gain * span / self.time_constant_s))
 
 
 def first_order(t: np.ndarray, delay: float, tc: float, gain: float) -> np.ndarray:
@@ -151,7 +161,6 @@ def lag_of(model: ActuatorModel) -> float:
     preview a controller is given."""
     s = model.summary()
     return s["delay_s"] + s["time_constant_s"]
-
 
 
 def drive_limit(rig: Rig, params: TwinParams, pose: np.ndarray, t: np.ndarray, tension: np.ndarray) -> dict:

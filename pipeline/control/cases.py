@@ -18,7 +18,9 @@ from pipeline.control import actuator, config, yardstick
 from pipeline.control.base import pose_error
 from pipeline.control.factory import make_controller
 from pipeline.control.figures import step_response_figure
+from pipeline.control.lag_model import LagModel
 from pipeline.control.landing import Landing
+from pipeline.control.mpc import Mpc
 from pipeline.control.plant import Plant, PlatformModel
 from pipeline.control.plant_config import PlantConfig
 from pipeline.control.simulate import Reference, SimResult, simulate
@@ -76,10 +78,14 @@ def ideal_case(sim: SimResult, ref: Reference, rig: Rig, stick: np.ndarray, para
 
 def twin_case(rig: Rig, model: PlatformModel, dyn: TwinDynamics, twin: TwinParams, loadcells: LoadCellArray,
               params: config.Controller, hz: float, source: str, preview_s: float, ref: Reference,
-              landing: Landing | None, stick: np.ndarray, rng: np.random.Generator) -> tuple[dict, PlantRun]:
+              landing: Landing | None, stick: np.ndarray, rng: np.random.Generator,
+              lag: LagModel | None = None) -> tuple[dict, PlantRun]:
     """One controller on the twin at interface rate ``hz`` (pipeline/control/twin_loop.py), the drone landing
-    unannounced as a point mass at landing.time_s; its scores and the run."""
-    controller = make_controller(at_rate(params, hz), rig, model)
+    unannounced as a point mass at landing.time_s; its scores and the run. ``lag``: an MPC predicts through this
+    actuator model (pipeline/control/lag_model.py)."""
+    at = at_rate(params, hz)
+    controller = Mpc(model, at, actuator=lag) if lag is not None and isinstance(at, config.Mpc) else \
+        make_controller(at, rig, model)
     controller.reset()
     controller.preview(ref)
     feedback = RigFeedback(controller, model, twin, ref, source, preview_s)
@@ -93,7 +99,7 @@ def twin_case(rig: Rig, model: PlatformModel, dyn: TwinDynamics, twin: TwinParam
     est_rmse = np.sqrt(np.mean(pose_error(est, np.zeros_like(est)) ** 2, axis=0))
     est_rmse[3:] = np.rad2deg(est_rmse[3:])
     out = {"controller": params.name, "plant": "twin", "interface_hz": hz, "state_source": source,
-           "preview_s": preview_s,
+           "preview_s": preview_s, "actuator_model": lag is not None,
            **scores(err, stick, res.tension[0], cmd, rig.tension_min, rig.tension_max, np.array(feedback.solve_us),
                     int(np.sum(~np.array(feedback.ok))), bool(res.completed[0])),
            "state_estimate_rmse": dict(zip(DOFS, map(float, est_rmse), strict=True))}
@@ -116,22 +122,26 @@ def ideal_cases(compare: dict[str, config.Controller], own: config.Controller, o
 
 def twin_cases(compare: dict[str, config.Controller], rates: list[float], source: str, previews: list[float],
                rig: Rig, model: PlatformModel, dyn: TwinDynamics, twin: TwinParams, loadcells: LoadCellArray,
-               ref: Reference, landing: Landing | None, stick: np.ndarray,
-               rng: Callable[[], np.random.Generator]) -> tuple[list[dict], dict[str, tuple[np.ndarray, np.ndarray]]]:
-    """Every compared controller on the twin at every interface rate, without and with each preview; a controller
-    that cannot be built at a rate (e.g. the MPC's DARE at 1 Hz) gets a case with its ``error`` instead of scores.
-    ``rng()`` gives each case the same noise draws."""
+               ref: Reference, landing: Landing | None, stick: np.ndarray, rng: Callable[[], np.random.Generator],
+               lag: LagModel | None = None) -> tuple[list[dict], dict[str, tuple[np.ndarray, np.ndarray]]]:
+    """Every compared controller on the twin at every interface rate, without and with each preview, and an MPC
+    also predicting through the actuator model ``lag`` (label "… actuators"; no preview: it models the delay); a
+    controller that cannot be built at a rate (e.g. the MPC's DARE at 1 Hz) gets a case with its ``error`` instead
+    of scores. ``rng()`` gives each case the same noise draws."""
     out, traces = [], {}
     for name, params in compare.items():
         for hz in rates:
-            for preview in previews:
-                label = f"{name} twin {hz:g} Hz" + (f" preview {preview:.3g} s" if preview > 0 else "")
+            runs: list[tuple[float, LagModel | None]] = [(p, None) for p in previews]
+            runs += [(0.0, lag)] if lag is not None and isinstance(params, config.Mpc) else []
+            for preview, model_lag in runs:
+                label = (f"{name} twin {hz:g} Hz" + (f" preview {preview:.3g} s" if preview > 0 else "")
+                         + (" actuators" if model_lag is not None else ""))
                 try:
                     case, res = twin_case(rig, model, dyn, twin, loadcells, params, hz, source, preview, ref,
-                                          landing, stick, rng())
+                                          landing, stick, rng(), model_lag)
                 except (ConfigError, np.linalg.LinAlgError) as exc:
                     out.append({"case": label, "controller": params.name, "plant": "twin", "interface_hz": hz,
-                                "state_source": source, "preview_s": preview,
+                                "state_source": source, "preview_s": preview, "actuator_model": model_lag is not None,
                                 "error": f"cannot be built at {hz:g} Hz: {str(exc).splitlines()[0]}"})
                     continue
                 out.append({**case, "case": label})
@@ -168,11 +178,13 @@ def twin_study(pcfg: PlantConfig, plant: TwinPlant, model: PlatformModel, ref: R
                f"solid, {test.amplitudes[1]:g} N dotted, along null(J)) and the fitted lag + delay (dashed)")
     cases, traces = twin_cases(pcfg.compare, list(pcfg.update_hz), pcfg.state_source,
                                [0.0, lag] if pcfg.preview else [0.0], rig, model, plant.dyn, twin, plant.loadcells,
-                               ref, landing, stick, rng)
+                               ref, landing, stick, rng, act.lag_model())
     per_cable = {k: getattr(act, k).tolist() for k in ("delay_s", "time_constant_s", "gain", "slew_n_s")}
     drive = actuator.drive_limit(rig, twin, ref.pose, ref.t, test.baseline[0])
+    rate = act.realised_rate_max(rig.tension_max - rig.tension_min)
     return Comparison({"actuator_model": {**summary, "preview_s": lag, "per_cable": per_cable,
-                                          "step_amplitudes_n": test.amplitudes.tolist()}, "drive": drive,
+                                          "step_amplitudes_n": test.amplitudes.tolist(), "realised_rate_max_n_s": rate},
+                       "drive": drive,
                        "sensors": sensors}, cases, traces, [("actuator_steps", fig, caption)])
 
 

@@ -75,6 +75,7 @@ from threadpoolctl import ThreadpoolController
 
 from pipeline.control import config, yardstick
 from pipeline.control.base import StepInfo, TensionController, pose_error
+from pipeline.control.lag_model import Discrete, LagModel, augment
 from pipeline.control.plant import PlatformModel
 from pipeline.control.qp import DenseQP
 from pipeline.control.simulate import Reference
@@ -121,15 +122,31 @@ def linearisation(model: PlatformModel) -> ca.Function:
                        [a0 - qdd, B, ca.jacobian(a0, q), ca.jacobian(a0, qd), ca.jacobian(ca.vec(B), q)])
 
 
+HALVE_ABOVE, HALVE_TO = 1.5, 0.25
+"""zoh4 halves the interval when the scale of A_c T, r = ‖(A_c T)²‖₁^½ (≈ the largest |eigenvalue| for the platform's
+[[0, T I], [K T, D T]]), exceeds HALVE_ABOVE, until r ≤ HALVE_TO: the Taylor terms dropped are O(r⁵/120) per piece.
+D0 at 100 Hz: r ≤ 1.07 over the default run (no halving: its numbers unchanged); at 10 Hz r ≈ 10, where the
+4th-order series alone is off by orders of magnitude (its Φ grew the MPC's prediction to 1e30 over a 1 s horizon)."""
+
+
 def zoh4(Ac: np.ndarray, T: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(Φ, Γ, Γ₁) of ż = A_c z + u over [0, T] with u(s) = ū + (s/T − ½) Δu (a ramp): z(T) = Φ z(0) + Γ ū + Γ₁ Δu,
 
         Φ = e^{A_c T},  Γ = ∫₀ᵀ e^{A_c (T−s)} ds,  Γ₁ = ∫₀ᵀ e^{A_c (T−s)} (s/T − ½) ds = −T Σ_{j≥1} j M^j / (2 (j+2)!)
 
     (M = A_c T; Φ to M⁴, Γ and Γ₁ to M³: the exact discretisation to 4th order, the RK4 of a linear system), for
-    (…, n, n) A_c."""
+    (…, n, n) A_c. Where M is large (``HALVE_ABOVE``) the interval is halved j times and the halves composed
+    (scaling and squaring): the two halves of a ramp are ramps about ū ∓ Δu/4 with slope Δu/2, so
+    Φ = Φ_h², Γ = Φ_h Γ_h + Γ_h, Γ₁ = Φ_h (½ Γ₁,h − ¼ Γ_h) + ½ Γ₁,h + ¼ Γ_h."""
     M = Ac * T
     M2 = M @ M
+    r = float(np.sqrt(np.max(np.abs(M2).sum(axis=-2)))) if M2.size else 0.0
+    halvings = int(np.ceil(np.log2(r / HALVE_TO))) if r > HALVE_ABOVE else 0
+    if halvings:
+        Phi, Gam, Gam1 = zoh4(Ac, T / 2**halvings)
+        for _ in range(halvings):
+            Phi, Gam, Gam1 = Phi @ Phi, Phi @ Gam + Gam, Phi @ (0.5 * Gam1 - 0.25 * Gam) + 0.5 * Gam1 + 0.25 * Gam
+        return Phi, Gam, Gam1
     M3 = M2 @ M
     eye = np.eye(Ac.shape[-1])
     return (eye + M + M2 / 2 + M3 / 6 + (M3 @ M) / 24, T * (eye + M / 2 + M2 / 6 + M3 / 24),
@@ -139,9 +156,12 @@ def zoh4(Ac: np.ndarray, T: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 class Mpc(TensionController):
     """Receding-horizon tension controller (module docstring); :meth:`preview` the reference before a run."""
 
-    def __init__(self, model: PlatformModel, params: config.Mpc, model_mass: float | None = None) -> None:
+    def __init__(self, model: PlatformModel, params: config.Mpc, model_mass: float | None = None,
+                 actuator: LagModel | None = None) -> None:
         super().__init__(model, params, model_mass)
         T, m = self.period, self.m
+        self.actuator = actuator
+        self.act: Discrete | None = actuator.discrete(T) if actuator is not None else None
         self.blk = node_map(params.horizon_s, params.node_dt_s, T)
         self.K = len(self.blk)
         self.N = int(self.blk[-1]) + 1
@@ -185,12 +205,19 @@ class Mpc(TensionController):
         self.wr = p.rate_weight / (self.rho**2 * T)                   # per sample, on τ_k − τ_{k−1}
         self.Dn = np.tile(half, N)                                    # v = τ_half u (u of order 1)
         Phi, Bd = self._home_model()
-        Q = np.diag(T * self.wz)
-        self.Qpre = np.diag(T * np.r_[wq, wq * max(p.velocity_weight, T**2)])
+        pad = np.zeros(self.act.size if self.act is not None else 0)        # the actuator states carry no cost
+        if self.act is not None:
+            Phi, Bd = augment(Phi[None], Bd[None], np.zeros((1, 12)), self.act, np.zeros(m))[:2]
+            Phi, Bd = Phi[0], Bd[0]
+        Q = np.diag(T * np.r_[self.wz, pad])
+        self.Qpre = np.diag(T * np.r_[wq, wq * max(p.velocity_weight, T**2), pad])
         self.Rpre = np.diag(p.prestabilise_weight * T / half**2)
         self.Kfb = self._lqr(Phi, Bd, self.Qpre, self.Rpre)[0]
         self.P = p.terminal_weight * self._lqr(Phi, Bd, Q, np.diag(self.wm))[1] if p.terminal_weight > 0 else None
-        self.Lp = np.linalg.cholesky(self.P).T if self.P is not None else None    # P = L_pᵀ L_p
+        self.Lp = np.linalg.cholesky(self.P).T if self.P is not None and self.act is None else None  # P = L_pᵀ L_p
+        if self.P is not None and self.act is not None:     # singular along actuator states that cost nothing yet
+            lam, V = np.linalg.eigh(0.5 * (self.P + self.P.T))
+            self.Lp = np.sqrt(np.maximum(lam, 0.0))[:, None] * V.T
 
     def _home_model(self) -> tuple[np.ndarray, np.ndarray]:
         """Φ, Γ B (one period) of the model linearised at rest at home, stiffness at the home tensions."""
@@ -218,6 +245,8 @@ class Mpc(TensionController):
         self._pred: tuple[np.ndarray, np.ndarray] | None = None  # ė predicted (without d̂) for the next sample, ∂/∂θ
         self.late = 0
         self._k = 0
+        self._xa: np.ndarray | None = None        # the actuator state (lag_model: s, the last commands)
+        self._anchor: np.ndarray | None = None
 
     def preview(self, ref: Reference) -> None:
         """Evaluate the reference terms of the model on the control grid t₀ + k T (held after the end) at two
@@ -263,7 +292,7 @@ class Mpc(TensionController):
         (module docstring: the stiffness at ``guess`` (K, m), the current d̂), and ∂B_c,0/∂θ (12, m), the first
         interval's sensitivity to θ = 1/m."""
         tm = self._terms(k0)
-        T, K, m = self.period, self.K, self.m
+        T, K = self.period, self.K
         avg = lambda a: 0.5 * (a[:-1] + a[1:])  # noqa: E731
         dB = tm["dB"]                                  # stiffness at both ends of interval k with the tensions of k
         stiff = 0.5 * (tm["dq"][:-1] + tm["dq"][1:]) + 0.5 * np.einsum("kirj,ki->krj", dB[:-1] + dB[1:], guess)
@@ -285,7 +314,7 @@ class Mpc(TensionController):
         K, m, Kfb = self.K, self.m, self.Kfb
         n = self.N * m
         # [z̄_k, S_k] in one recursion: [z̄, S]_{k+1} = Φc_k [z̄, S]_k + [w_k, B_c,k E_k]
-        zS = np.zeros((K + 1, 12, 1 + n))
+        zS = np.zeros((K + 1, Phi.shape[1], 1 + n))
         zS[0, :, 0] = z0
         Phic = Phi + Bd @ Kfb
         drive = np.concatenate([w[:, :, None], Bd @ self._E], axis=2)
@@ -305,6 +334,10 @@ class Mpc(TensionController):
         self._k = k0
         z0 = np.r_[pose_error(x[:6], self._pre["pose"][k0]), x[6:] - self._pre["vel"][k0]]
         Phi, Bd, w, G, Gth = self.discretise(k0, guess)
+        if self.act is not None:                  # the prediction through the actuators (lag_model.augment)
+            assert self._xa is not None and self._anchor is not None
+            z0 = np.r_[z0, self._xa]
+            Phi, Bd, w = augment(Phi, Bd, w, self.act, self._anchor)[:3]
         zbar, S, taubar, Tv = self.condense(z0, Phi, Bd, w)
         m, n, rows, sz, sm = self.m, self.N * self.m, self._zrows, self._sqwz, self._sm
         dT = np.diff(Tv, axis=0, prepend=0.0 * Tv[:1]).reshape(-1, n)   # τ_k − τ_{k−1}, τ_{−1} = τ₋
@@ -353,6 +386,9 @@ class Mpc(TensionController):
             raise RuntimeError("Mpc: call preview(reference) before the first step (simulate() does)")
         t0 = time.perf_counter()
         tau_prev = self._hold.copy()
+        if self.act is not None and self._xa is None:       # at rest at the first command (lag_model.start)
+            assert self.actuator is not None
+            self._xa, self._anchor = self.act.start(tau_prev, self.actuator.gain)
         self._observe(x, t)
         guess = np.clip(self._shifted(), self.lo, self.hi)      # the plan between its rows may leave the limits
         with self._blas.limit(limits=1, user_api="blas"):   # threaded BLAS on these sizes: 10-30x slower under load
@@ -371,8 +407,13 @@ class Mpc(TensionController):
             step = self.rho * self.period
             tau = np.clip(guess[0], np.maximum(self.lo, tau_prev - step), np.minimum(self.hi, tau_prev + step))
             self._hold = tau       # base.step applies _hold after a failure: the fallback
-        self._pred = ((Phi[0] @ z0 + Bd[0] @ tau + w[0] - G[0] @ self.observer.dhat)[6:], (Gth @ tau)[6:])
-        V, Vdot = self.lyapunov(z0[None, :], np.r_[z0[6:], np.zeros(6)][None, :])
+        felt = tau                                               # the tensions the platform gets over the period
+        if self.act is not None and self._xa is not None and self._anchor is not None:
+            _, _, C, D = self.act.matrices(12)
+            felt = C[:, 12:] @ self._xa + D @ tau + self._anchor
+            self._xa = self.act.advance(self._xa, tau)
+        self._pred = ((Phi[0] @ z0 + Bd[0] @ tau + w[0])[6:12] - (G[0] @ self.observer.dhat)[6:], (Gth @ felt)[6:])
+        V, Vdot = self.lyapunov(z0[None, :12], np.r_[z0[6:12], np.zeros(6)][None, :])
         return tau, StepInfo(ok, float(V[0]), float(Vdot[0]), 0.0, elapsed)
 
     def lyapunov(self, e: np.ndarray, e_dot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -215,3 +215,23 @@ def test_comparison_figures_draw_every_run():
 def test_cost_scales_are_the_configured_table_4_2_rows(model):
     """The MPC reads its s_j from controller.yardstick_file / yardstick_trajectory (the bound's loader)."""
     assert make_controller(MPC, D0, model).s.tolist() == list(S)
+
+
+@pytest.mark.parametrize("T", [0.1, 0.3])
+def test_a_long_interval_is_halved_to_the_matrix_exponential(T):
+    """At D0's 10 Hz the platform's A_c T is far outside the 4th-order series' range (|eig| up to ~7); halved and
+    composed, zoh4 meets Van Loan's matrix exponential (scipy.linalg.expm) of the ramped input to 1e-4 of its scale."""
+    from scipy.linalg import expm
+    n = 4
+    rng = np.random.default_rng(2)
+    K = rng.normal(size=(n // 2, n // 2)) * 400.0                      # stiffness-like: |eig| up to ~30 rad/s
+    A = np.block([[np.zeros((2, 2)), np.eye(2)], [-(K @ K.T) / 400.0 - 100 * np.eye(2), -0.5 * np.eye(2)]])
+    Z = np.zeros((3 * n, 3 * n))
+    Z[:n, :n], Z[:n, n:2 * n], Z[n:2 * n, 2 * n:] = A, np.eye(n), np.eye(n)
+    X = expm(Z * T)
+    Phi, Gam, Gam1 = zoh4(A, T)
+    Ga, Gb = X[:n, n:2 * n], X[:n, 2 * n:]
+    scale = lambda a: np.abs(a).max()  # noqa: E731
+    np.testing.assert_allclose(Phi, X[:n, :n], atol=1e-4 * scale(X[:n, :n]))
+    np.testing.assert_allclose(Gam, Ga, atol=1e-4 * scale(Ga))
+    np.testing.assert_allclose(Gam1, Gb / T - Ga / 2, atol=1e-4 * scale(Gb / T - Ga / 2))

@@ -44,10 +44,16 @@ def test_the_twin_cases_and_the_actuator_model(twin_run):
     assert 0 < act["delay_s"] < 1 and 0 < act["time_constant_s"] < 2 and act["fit_rmse"] < 0.05
     assert act["preview_s"] == pytest.approx(act["delay_s"] + act["time_constant_s"])
     twin = [c for c in m["cases"] if c["plant"] == "twin"]
-    # 4 controller kinds × (without, with preview)
-    assert len(twin) == 8 and {c["interface_hz"] for c in twin} == {10.0}
+    # 4 controller kinds × (without, with preview), and the MPC predicting through the identified actuator model
+    assert len(twin) == 9 and {c["interface_hz"] for c in twin} == {10.0}
     assert {c["controller"] for c in twin} == {"es_clf_qp", "mpc", "clf_qp_paper", "pd_tension_distribution"}
     assert {c["preview_s"] for c in twin} == {0.0, act["preview_s"]}
+    knows = [c for c in twin if c["actuator_model"]]
+    assert [c["case"] for c in knows] == ["mpc twin 10 Hz actuators"] and knows[0]["preview_s"] == 0.0
+    # the largest true-tension rate the fitted lag allows over the whole range, g Δ / T (no slew limit)
+    span = 28.0
+    assert act["realised_rate_max_n_s"] == pytest.approx(max(g * span / tc for g, tc in zip(
+        act["per_cable"]["gain"], act["per_cable"]["time_constant_s"], strict=True)), rel=1e-12)
     ok = [c for c in twin if "error" not in c]
     assert ok and all(c["state_source"] == "encoder" and "state_estimate_rmse" in c for c in ok)
     for c in ok:   # the encoder FK estimate is far closer to the truth than the tracking error
