@@ -1,7 +1,9 @@
 """Bound stage: the least tracking error any controller of the control stage's rate can reach on the reference
 (pipeline/control/bound.py: the window around the wrench-infeasible spans, the starts, the trajectory optimisation,
-its summary). Writes bound.parquet (the optimal deviation and held tensions at every plant sample), a figure and
-the metrics; the yardstick s_j is Table 4.2's RMSEs from ``bound.yardstick_file`` (data/paper/control.csv)."""
+its summary). Writes bound.parquet (the optimal deviation and held tensions at every plant sample), the figure of
+every controller the control stage compared on the ideal plant beside the bound and their S/S* (``controllers``;
+pipeline/control/bound_view.py) and the metrics; the yardstick s_j is Table 4.2's RMSEs from
+``bound.yardstick_file`` (data/paper/control.csv)."""
 from __future__ import annotations
 
 import logging
@@ -11,8 +13,8 @@ import numpy as np
 import pandas as pd
 
 from pipeline.control import bound as opt
+from pipeline.control import bound_view as view
 from pipeline.control import yardstick
-from pipeline.control.figures import comparison_errors_figure
 from pipeline.control.metrics import infeasible_reference, ranges
 from pipeline.control.plant import PlatformModel
 from pipeline.control.simulate import Reference, plant_mass
@@ -84,17 +86,10 @@ def run(ctx: StageContext) -> dict:
     ctx.table("bound", pd.DataFrame(np.column_stack([b.t, b.deviation, held]),
                                     columns=["t", *ERROR, *[f"tau_{i + 1}" for i in range(rig.m)]]))
     spans = ranges(t, mask, 2.0 * period)
-    listed = ", ".join(f"{name.replace('_', ' ')} S = {v.sum_sq:.4g}{'' if v.converged else ' (not converged)'}"
-                       for name, v in solved.items())
-    runs = {"controller": (t[inside], err[inside]), "least-error trajectory (bound)": (b.t, b.deviation)}
-    title = (f"{control['controller']} at {control['rate_hz']:g} Hz vs the least-error trajectory within the tension "
-             f"limits (S* = {b.sum_sq:.4g}, F* = {b.factor:.3g}; local optimum, best of {len(solved)} starts:\n"
-             f"{listed})")
-    ctx.figure("bound", comparison_errors_figure(runs, spans, title),
-               "Tracking error of the controller (solid) and the least-error trajectory within the tension limits "
-               "found by IPOPT (dashed; a local optimum of a non-convex problem), over the window around the "
-               "wrench-infeasible spans (red)")
+    rows = view.versus(control.get("cases", []), b.sum_sq)
+    ctx.figure("bound", *view.figure(ctx.read_table("control", "ideal_errors"), rows, b, solved,
+                                     (float(nodes[0]), float(nodes[-1])), spans, float(control["rate_hz"])))
     return {**out, "window_s": [float(nodes[0]), float(nodes[-1])], "infeasible_s": spans, "period_s": period,
-            "intervals": n, "seconds": seconds, "build_s": built - start, "solve_s": solve_s,
+            "intervals": n, "seconds": seconds, "build_s": built - start, "solve_s": solve_s, "controllers": rows,
             **opt.summary(b, solved, problem, replayed, achieved, out["controller_sum_sq"], mm,
                           bcfg.minimax_iterations)}

@@ -9,7 +9,7 @@ and the landing response (pipeline/control/record.py).
 The comparison (plant group, issue 27 / issue 31 §5; pipeline/control/cases.py): every controller of plant.compare on
 the ideal plant and, with plant=twin, on the identified hardware twin of the sensors group at each interface rate of
 plant.update_hz (the actuator model identified from the twin's step responses first): metrics ``cases``, cases.csv,
-Fig. cases_errors.
+ideal_errors.parquet (the ideal plant's errors per controller, for the bound stage), Fig. cases_errors.
 """
 from __future__ import annotations
 
@@ -65,6 +65,7 @@ def run(ctx: StageContext) -> dict:
     for name, fig, caption in [*R.run_figures(sim, rec, rig, params, traj_name), *cmp.figures]:
         ctx.figure(name, fig, caption)
     ctx.csv("cases", pd.json_normalize(cmp.cases))
+    ctx.table("ideal_errors", C.ideal_errors_table(cmp.cases, cmp.traces))
     ctx.figure("cases_errors", cases_errors_figure(cmp.traces, rec.landing, f"Tracking error per case on "
                                                    f"'{traj_name}'"),
                "Tracking error per DOF of every controller × plant × interface rate (plant group)")

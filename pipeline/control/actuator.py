@@ -168,7 +168,8 @@ def drive_limit(rig: Rig, params: TwinParams, pose: np.ndarray, t: np.ndarray, t
     speed |L̇| (IK, eq. 1.1), the motor's no-load cable speed ω₀ r (the most any command reaches), and the tension
     error a desired-tension controller must hold for the PID's proportional term alone to command that speed,
     e = (|L̇| / (r dθ̇/dV) + V_dead) / k_p (gains as run_plant sets them at the first pose with ``tension`` (m,)),
-    beside the rig's whole tension range τ_max − τ_min (the most any desired-tension step can be)."""
+    beside the rig's whole tension range τ_max − τ_min (the most any desired-tension step can be), and the cable speed
+    the proportional term commands with that whole range as its error, (k_p Δτ − V_dead)⁺ r dθ̇/dV."""
     L = cable_lengths(rig, pose[:, :3], rotation_rpy(pose[:, 3:6]))
     speed = np.abs(np.gradient(L, t, axis=0)).max(axis=0)
     m = params.motor
@@ -177,7 +178,45 @@ def drive_limit(rig: Rig, params: TwinParams, pose: np.ndarray, t: np.ndarray, t
     gains = pid_gains_at(ElasticFk(rig), params, np.r_[pose[0], np.zeros(6)], lu0)
     kp = np.broadcast_to(np.asarray(gains.kp, dtype=float), (rig.m,))
     volts = speed / (m.roller_radius * m.speed_per_volt()) + m.deadband_v
+    span = float(np.min(rig.tension_max - rig.tension_min))
+    p_speed = np.maximum(kp * span - m.deadband_v, 0.0) * m.roller_radius * m.speed_per_volt()
     return {"peak_cable_speed_m_s": speed.tolist(), "motor_cable_speed_max_m_s": float(m.max_cable_speed),
+            "p_term_cable_speed_m_s": p_speed.tolist(), "deadband_v": float(m.deadband_v),
             "speed_reachable": bool(np.all(speed <= m.max_cable_speed)), "pid_kp_v_per_n": kp.tolist(),
             "tension_error_needed_n": (volts / kp).tolist(),
-            "tension_range_n": float(np.min(rig.tension_max - rig.tension_min))}
+            "tension_range_n": span}
+
+
+def speed_bound(rig: Rig, pose: np.ndarray, t: np.ndarray, stick: np.ndarray, speed: float, grid_s: float) -> dict:
+    """The least S = Σ_j mean_k (e_kj / s_j)² any motion of the platform reaches when no cable moves faster than
+    ``speed`` (m/s; the motors' no-load cable speed: what no command can exceed), on a grid of ``grid_s``
+    along the reference pose (N, 6) at t: the errors e_k (6) with e_0 = 0, the cable lengths linearised about the
+    reference, L(q_k + e_k) ≈ L_k + J_k e_k (J = ∂L/∂q by central differences, eq. 1.1), and
+    |L_{k+1} − L_k + J_{k+1} e_{k+1} − J_k e_k| ≤ speed · grid_s per cable: one dense QP (DAQP). The cables' elastic
+    give (a 28 N range on ~150 N/mm: 0.2 mm) is left out. Beside it S of a motionless platform on the same grid."""
+    from pipeline.control.qp import DenseQP
+
+    sel = np.arange(0, len(t), max(1, int(round(grid_s / float(t[1] - t[0])))))
+    q = pose[sel]
+    K, m = len(sel), rig.m
+    h = float(t[sel[1]] - t[sel[0]])
+    lengths = lambda p: cable_lengths(rig, p[:, :3], rotation_rpy(p[:, 3:6]))  # noqa: E731
+    L = lengths(q)
+    eps = 1e-6
+    J = np.stack([(lengths(q + eps * np.eye(6)[j]) - lengths(q - eps * np.eye(6)[j])) / (2 * eps) for j in range(6)],
+                 axis=2)                                                                         # (K, m, 6)
+    n = 6 * (K - 1)
+    A = np.zeros((m * (K - 1), n))
+    for k in range(K - 1):
+        A[m * k:m * (k + 1), 6 * k:6 * (k + 1)] = J[k + 1]                       # e_{k+1}
+        if k > 0:
+            A[m * k:m * (k + 1), 6 * (k - 1):6 * k] = -J[k]                      # −e_k (e_0 = 0)
+    dL = np.diff(L, axis=0).ravel()
+    w = np.tile(1.0 / stick ** 2, K - 1) / K
+    qp = DenseQP(n, A.shape[0], "daqp")
+    res = qp.solve(np.diag(2.0 * w), np.zeros(n), A, -speed * h - dL, speed * h - dL, np.full(n, -np.inf),
+                   np.full(n, np.inf))
+    at_rest = q[0] - q
+    return {"S": float(w @ res.z ** 2) if res.ok else None, "solved": bool(res.ok), "grid_s": h,
+            "cable_speed_max_m_s": float(speed), "S_at_rest_same_grid": float(np.sum(np.mean(at_rest ** 2, axis=0)
+                                                                                        / stick ** 2))}

@@ -12,6 +12,7 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
+import pandas as pd
 from matplotlib.figure import Figure
 
 from pipeline.control import actuator, config, yardstick
@@ -26,6 +27,7 @@ from pipeline.control.plant_config import PlantConfig
 from pipeline.control.simulate import Reference, SimResult, simulate
 from pipeline.control.twin_loop import RigFeedback
 from pipeline.errors import ConfigError
+from pipeline.motion.names import ERROR_COLS
 from pipeline.rig.geometry import Rig
 from pipeline.sensing.dynamics import TwinDynamics
 from pipeline.sensing.hardware import PlantRun, run_plant
@@ -33,6 +35,8 @@ from pipeline.sensing.loadcell_model import LoadCellArray
 from pipeline.sensing.setup import TwinPlant
 from pipeline.sensing.twin import TwinParams
 
+SPEED_BOUND_GRID_S = 0.05
+"""The grid of the motor-speed bound (actuator.speed_bound): S* 0.00832 at 0.05 s, 0.00834 at 0.1 s on periodic."""
 DOFS = ("surge_m", "sway_m", "heave_m", "roll_deg", "pitch_deg", "yaw_deg")
 
 
@@ -181,6 +185,8 @@ def twin_study(pcfg: PlantConfig, plant: TwinPlant, model: PlatformModel, ref: R
                                ref, landing, stick, rng, act.lag_model())
     per_cable = {k: getattr(act, k).tolist() for k in ("delay_s", "time_constant_s", "gain", "slew_n_s")}
     drive = actuator.drive_limit(rig, twin, ref.pose, ref.t, test.baseline[0])
+    drive["speed_bound"] = actuator.speed_bound(rig, ref.pose, ref.t, stick, twin.motor.max_cable_speed,
+                                                SPEED_BOUND_GRID_S)
     rate = act.realised_rate_max(rig.tension_max - rig.tension_min)
     return Comparison({"actuator_model": {**summary, "preview_s": lag, "per_cable": per_cable,
                                           "step_amplitudes_n": test.amplitudes.tolist(), "realised_rate_max_n_s": rate},
@@ -211,3 +217,12 @@ def comparison(pcfg: PlantConfig, own: config.Controller, own_sim: SimResult, mo
     at_rest = pose_error(np.tile(ref.pose[0], (len(ref.t), 1)), ref.pose)        # a platform that never moves
     out["S_at_rest"] = float(np.sum(np.mean(at_rest ** 2, axis=0) / stick ** 2))
     return Comparison(out, cases, traces, figures)
+
+
+def ideal_errors_table(cases: list[dict], traces: dict[str, tuple[np.ndarray, np.ndarray]]) -> pd.DataFrame:
+    """The ideal plant's cases' pose errors (m, rad) on their plant grids, long: controller, t, e_x … e_yaw (the bound
+    stage draws them beside its least-error trajectory)."""
+    parts = [pd.DataFrame({"controller": c["controller"], "t": traces[c["case"]][0],
+                           **dict(zip(ERROR_COLS, traces[c["case"]][1].T, strict=True))})
+             for c in cases if c["plant"] == "ideal"]
+    return pd.concat(parts, ignore_index=True)

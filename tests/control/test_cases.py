@@ -118,3 +118,23 @@ def test_the_preview_carries_the_present_error_to_the_reference_ahead():
         np.testing.assert_allclose(xc[:6] - rc[:6], 1e-3, atol=1e-12)
         np.testing.assert_allclose(xc[6:] - rc[6:12], 2e-3, atol=1e-12)
         assert fb.solve_us == [7.0] and fb.ok == [True]
+
+
+def test_the_speed_bound_between_free_and_pinned():
+    """actuator.speed_bound on a 2 s sinusoid: with the reference's own peak cable speed allowed it is followed
+    exactly (S = 0); below it S grows as the allowed speed falls, and stays below the motionless platform's (which
+    meets every speed limit). Measured: 10.5, 1.23, 0.054 at 0.25, 0.5, 0.75 × the peak, at rest 75.1; below ~0.05 ×
+    the peak the linearised length rows are inconsistent (8 cables, 6 DOF) and the QP reports no solution."""
+    from pipeline.control.yardstick import PROJECT, yardstick_si
+    from pipeline.rig.kinematics import cable_lengths, rotation_rpy
+    from tests.control.conftest import D0, sinusoid
+
+    ref = sinusoid(2.0)
+    stick = yardstick_si(PROJECT / "data/paper/control.csv", "periodic")
+    L = cable_lengths(D0, ref.pose[:, :3], rotation_rpy(ref.pose[:, 3:6]))
+    peak = float(np.abs(np.diff(L[::50], axis=0)).max() / 0.05)       # on the bound's 0.05 s grid
+    free = A.speed_bound(D0, ref.pose, ref.t, stick, peak * 1.0001, 0.05)
+    assert free["solved"] and free["S"] < 1e-12
+    runs = [A.speed_bound(D0, ref.pose, ref.t, stick, f * peak, 0.05) for f in (0.25, 0.5, 0.75)]
+    assert all(r["solved"] for r in runs)
+    assert free["S_at_rest_same_grid"] > runs[0]["S"] > runs[1]["S"] > runs[2]["S"] > 1e3 * free["S"]

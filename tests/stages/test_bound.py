@@ -82,3 +82,23 @@ def test_unconverged_or_oversized_is_said_not_hidden(run, tmp_path):
 def test_substeps_not_dividing_the_period_is_one_error_line(run):
     line = cli_error(*SHORT, "rig.tension.min=4", "bound.substeps=3", cache_dir=_cache(run))
     assert line.startswith("bound.substeps") and "multiple of the plant step" in line
+
+
+def test_every_compared_controller_beside_the_bound(run):
+    """issue 31 §5: the bound's rows hold es_clf_qp and the MPC (the control stage's ideal cases); S recomputed here
+    from the control stage's ideal_errors table with Table 4.2's RMSEs read from data/paper/control.csv, S/S* from
+    the bound's S*."""
+    import numpy as np
+
+    from pipeline.control.yardstick import yardstick_si
+    from tests.helpers import ROOT
+
+    m = metrics(run.parent, "bound")
+    rows = {r["controller"]: r for r in m["controllers"]}
+    assert set(rows) == {"es_clf_qp", "mpc"}
+    errors = pd.read_parquet(run.parent / "control" / "ideal_errors.parquet")
+    s = yardstick_si(ROOT / "data/paper/control.csv", "periodic")
+    for name, r in rows.items():
+        e = errors[errors["controller"] == name][[f"e_{c}" for c in ("x", "y", "z", "roll", "pitch", "yaw")]]
+        assert r["S"] == pytest.approx(float(np.sum(np.mean(e.to_numpy() ** 2, axis=0) / s ** 2)), rel=1e-9)
+        assert r["S_over_S_star"] == pytest.approx(r["S"] / m["sum_sq"], rel=1e-12)

@@ -65,6 +65,10 @@ def test_the_twin_cases_and_the_actuator_model(twin_run):
     # the twin's actuators cost tracking (clf_qp_paper, eq. 2.7 as printed, is poor on the ideal plant already)
     assert all(c["S"] > ideal[c["controller"]] for c in ok if c["controller"] in ("es_clf_qp", "mpc"))
     assert (twin_run / "actuator_steps.png").exists()
+    drive = m["twin"]["drive"]    # the motors' no-load speed alone would allow far better than any controller gets
+    assert drive["speed_bound"]["solved"] and drive["speed_bound"]["S"] < 0.1 * min(c["S"] for c in ok)
+    assert drive["deadband_v"] > max(kp * drive["tension_range_n"] for kp in drive["pid_kp_v_per_n"])
+    assert drive["p_term_cable_speed_m_s"] == [0.0] * 8    # the whole tension range as error cannot pass the dead band
 
 
 @pytest.mark.parametrize("override,key", [("plant.update_hz=[30]", "plant.update_hz"),
