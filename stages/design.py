@@ -5,7 +5,7 @@ from __future__ import annotations
 import logging
 import time
 from dataclasses import asdict, replace
-from typing import Any, cast
+from typing import Any
 
 import optuna
 import pandas as pd
@@ -26,8 +26,7 @@ log = logging.getLogger(__name__)
        on_request=True)
 def run(ctx: StageContext) -> dict[str, Any]:
     cfg: DesignConfig = ctx.cfg.design
-    ws = cast(dict[str, Any], OmegaConf.to_container(ctx.cfg.workspace, resolve=True))
-    lcfg = cast(dict[str, Any], OmegaConf.to_container(ctx.cfg.landing, resolve=True))
+    ws, lcfg = ctx.cfg.plain["workspace"], ctx.cfg.plain["landing"]
     rig_cfg, base_rig, ref, rng = ctx.cfg.plain["rig"], ctx.cfg.rig, cfg.reference, cfg.ranges
     base = study.base(cfg, rig_cfg, base_rig)
     drone, margin = study.drone(cfg, lcfg)

@@ -46,8 +46,8 @@ def _bem(ctx: StageContext, config: TrajectoryConfig) -> tuple[Generated, dict]:
     return gen, {"deck": {"point_m": ship.deck.point_m, **stats}, **check}
 
 
-@stage("trajectory", reads=("trajectory", "rig", "workspace.conditions", "workspace.floor", "workspace.chunk", "ship"),
-       needs_if={"hydro": "trajectory.kind=ship_bem"})
+@stage("trajectory", reads=("trajectory", "rig", "workspace.conditions", "workspace.floor", "workspace.chunk"),
+       needs_if={"hydro": "trajectory.kind=ship_bem"}, reads_if={"ship": "trajectory.kind=ship_bem"})
 def run(ctx: StageContext) -> dict:
     config: TrajectoryConfig = ctx.cfg.trajectory
     gen, extra = _bem(ctx, config) if config.kind == "ship_bem" else (generate(config), {})

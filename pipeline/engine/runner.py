@@ -14,6 +14,7 @@ built in a temporary directory and renamed into place when complete, under a fil
 from __future__ import annotations
 
 import ast
+import copy
 import dataclasses
 import errno
 import functools
@@ -59,11 +60,14 @@ class Stage:
     last: bool = False
     on_request: bool = False
     needs_if: tuple[tuple[str, str], ...] = ()
+    reads_if: tuple[tuple[str, str], ...] = ()
 
     def __post_init__(self) -> None:
-        """``needs_if`` as the decorator writes it (a dict, or None) becomes sorted (upstream, condition) pairs."""
-        if not isinstance(self.needs_if, tuple):
-            object.__setattr__(self, "needs_if", tuple(sorted((self.needs_if or {}).items())))
+        """``needs_if`` and ``reads_if`` as the decorator writes them (a dict, or None) become sorted
+        (upstream or dotted path, condition) pairs."""
+        for name in ("needs_if", "reads_if"):
+            if not isinstance(getattr(self, name), tuple):
+                object.__setattr__(self, name, tuple(sorted((getattr(self, name) or {}).items())))
 
     def run(self, ctx: StageContext) -> dict[str, Any]:
         """Import the stage's module (only a stage that runs is imported) and call its function."""
@@ -72,12 +76,14 @@ class Stage:
 
 def stage(name: str, reads: tuple[str, ...] = (), needs: tuple[str, ...] = (), *, cached: bool = True,
           last: bool = False, on_request: bool = False,
-          needs_if: dict[str, str] | None = None) -> Callable[[Callable[[StageContext], dict[str, Any]]],
+          needs_if: dict[str, str] | None = None,
+          reads_if: dict[str, str] | None = None) -> Callable[[Callable[[StageContext], dict[str, Any]]],
                                                              Callable[..., Any]]:
     """Mark ``run(ctx) -> metrics`` as stage ``name`` (literal arguments: :func:`registry` reads them from the
     source). ``last`` stages run after all others; ``on_request`` stages (long studies) run only when named in
-    ``stages``, not in the default "all"; ``needs_if`` {upstream: "dotted.key=value"} adds an upstream stage only
-    when the composed config has that value (:func:`resolve_needs`)."""
+    ``stages``, not in the default "all"; ``needs_if`` {upstream: "dotted.key=value"} adds an upstream stage, and
+    ``reads_if`` {dotted path: "dotted.key=value"} a read, only when the composed config has that value
+    (:func:`resolve`: e.g. the trajectory reads the ship only for ``trajectory.kind=ship_bem``)."""
     return lambda fn: fn
 
 
@@ -97,15 +103,16 @@ def registry() -> dict[str, Stage]:
     return dict(sorted(found.items()))
 
 
-def resolve_needs(known: dict[str, Stage], cfg: DictConfig) -> dict[str, Stage]:
-    """Each stage's ``needs`` plus the ``needs_if`` upstream stages whose condition ``dotted.key=value`` holds in
-    ``cfg`` (compared as text)."""
-    out = {}
-    for name, st in known.items():
-        extra = tuple(up for up, cond in st.needs_if
-                      if str(OmegaConf.select(cfg, cond.split("=", 1)[0])) == cond.split("=", 1)[1])
-        out[name] = dataclasses.replace(st, needs=st.needs + extra) if extra else st
-    return out
+def resolve(known: dict[str, Stage], cfg: DictConfig) -> dict[str, Stage]:
+    """Each stage's ``needs`` and ``reads`` plus those of its ``needs_if`` and ``reads_if`` whose condition
+    ``dotted.key=value`` holds in ``cfg`` (compared as text)."""
+    def holding(pairs: tuple[tuple[str, str], ...]) -> tuple[str, ...]:
+        return tuple(what for what, cond in pairs
+                     if str(OmegaConf.select(cfg, cond.split("=", 1)[0])) == cond.split("=", 1)[1])
+
+    return {name: dataclasses.replace(st, needs=st.needs + holding(st.needs_if),
+                                      reads=st.reads + holding(st.reads_if), needs_if=(), reads_if=())
+            for name, st in known.items()}
 
 
 def plan(requested: list[str], known: dict[str, Stage]) -> list[Stage]:
@@ -268,13 +275,46 @@ def view(cfg: DictConfig, st: Stage) -> StageConfig:
     OmegaConf.set_struct(node, True)
     OmegaConf.set_readonly(node, True)
     groups: dict[str, Any] = {k: node[k] for k in node}
-    for group in set(st.reads) & set(plain):        # whole groups: typed groups as their objects
+    for group in set(plain) - {"seed"}:              # typed groups as their objects
         module = configs.module_of(group)
-        if module is not None and hasattr(module, "build"):   # the rig: its Rig (pipeline/rig/config.py)
+        if group in st.reads and module is not None and hasattr(module, "build"):   # the rig: its Rig
             groups[group] = module.build(plain[group])
         elif module is not None and schemas.typed(module):
-            groups[group] = configs.typed(group, cfg[group])
+            obj = configs.typed(group, cfg[group])
+            groups[group] = obj if group in st.reads else _partial(obj, group, st)
     return StageConfig(st.name, groups, plain)
+
+
+class Unread:
+    """A field of a typed group that the stage does not declare: any use of it raises the one-line error."""
+
+    def __init__(self, key: str, stage: str) -> None:
+        self._error = ConfigError(f"{key}: stage {stage!r} reads it but does not declare it in @stage(reads=...)")
+
+    def __getattr__(self, name: str) -> Any:
+        raise self._error
+
+    def _raise(self, *_: Any) -> Any:
+        raise self._error
+
+    __bool__ = __float__ = __int__ = __index__ = __iter__ = __len__ = __getitem__ = __eq__ = __lt__ = __gt__ = _raise
+    __le__ = __ge__ = __add__ = __radd__ = __sub__ = __rsub__ = __mul__ = __rmul__ = __truediv__ = __format__ = _raise
+    __hash__ = None  # type: ignore[assignment]   # unhashable, as any use
+
+
+def _partial(obj: Any, group: str, st: Stage) -> Any:
+    """The typed object of a group the stage reads field by field (``landing.mass_kg``): its undeclared fields
+    :class:`Unread`, so that its methods run on what the stage's key covers and fail on anything else."""
+    read = {p.split(".")[1] for p in st.reads if p.startswith(f"{group}.")}
+    deep = [p for p in st.reads if p.startswith(f"{group}.") and p.count(".") > 1]
+    if deep:
+        raise ConfigError(f"{deep[0]}: stage {st.name!r} declares a key below a field of the typed group {group!r}; "
+                          f"declare the field ({group}.{deep[0].split('.')[1]})")
+    out = copy.copy(obj)
+    for f in dataclasses.fields(obj):
+        if f.name not in read:
+            object.__setattr__(out, f.name, Unread(f"{group}.{f.name}", st.name))
+    return out
 
 
 @functools.lru_cache(maxsize=None)
@@ -458,7 +498,7 @@ def run_stages(cfg: DictConfig, run_dir: Path, record: dict[str, Any]) -> list[d
     ``run_dir/run.json`` is ``record`` plus the per-stage records, rewritten after every stage, so a
     ``last`` stage (the report) sees the status and timing of all before it.
     """
-    known = resolve_needs(registry(), cfg)
+    known = resolve(registry(), cfg)
     order = plan(list(cfg.stages), known)
     for name in cfg.rerun:
         if name not in known:

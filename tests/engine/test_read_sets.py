@@ -8,12 +8,11 @@ import functools
 import pytest
 from hydra import compose, initialize_config_dir
 from omegaconf import DictConfig, OmegaConf
-from omegaconf.errors import ConfigAttributeError
 
 from pipeline.engine import config, runner
 from pipeline.control.config import EsClfQp
 from pipeline.errors import ConfigError
-from pipeline.engine.runner import cache_key, plan, registry, view
+from pipeline.engine.runner import cache_key, plan, registry, resolve, view
 from tests.helpers import ROOT
 
 DOWNSTREAM_OF_TRAJECTORY = {"trajectory", "control", "bound", "fusion", "identify"}
@@ -51,9 +50,8 @@ CHANGES = [
     ("plant.compare.mpc.horizon_s=0.3", {"control", "bound"}),
     ("camera.altitude_m=6", {"camera", "landing"}),
     ("s4.mass=1.0", {"s4"}),
-    # the trajectory stage reads the ship only for kind ship_bem, but its key covers the group for every kind
-    # (a read-set is per stage, not per kind): a ship change recomputes a periodic trajectory too
-    ("ship.hull.kg_m=5.0", {"hydro", "landing"} | DOWNSTREAM_OF_TRAJECTORY),
+    # the trajectory stage reads the ship only for kind ship_bem (reads_if): not a periodic trajectory
+    ("ship.hull.kg_m=5.0", {"hydro", "landing"}),
     ("design.n_trials=10", {"design"}),
     ("report.metrics_max_rows=10", {"report"}),
 ]
@@ -75,7 +73,7 @@ def _cfg(*overrides: str) -> DictConfig:
 
 def keys(cfg: DictConfig) -> dict[str, str]:
     """Every registered stage's cache key for ``cfg``, upstream keys chained as the runner chains them."""
-    known = registry()
+    known = resolve(registry(), cfg)
     out: dict[str, str] = {}
     for st in plan(list(known), known):
         out[st.name] = cache_key(st, cfg, {n: out[n] for n in st.needs})
@@ -133,11 +131,16 @@ def _other(value):
 
 
 def test_a_stage_sees_only_what_keys_it():
-    v = view(_cfg(), registry()["trajectory"])
-    assert set(v) == {"trajectory", "rig", "workspace", "ship", "seed"}
-    assert set(v.workspace) == {"conditions", "floor", "chunk"}   # chunk: a setting, keying nothing
-    with pytest.raises(ConfigAttributeError):
-        v.workspace.threads
+    v = view(_cfg(), resolve(registry(), _cfg())["trajectory"])
+    assert set(v) == {"trajectory", "rig", "workspace", "seed"}   # no ship: a periodic trajectory
+    assert set(v.plain["workspace"]) == {"conditions", "floor", "chunk"}   # chunk: a setting, keying nothing
+    assert v.workspace.floor is True                              # a typed group read field by field
+    with pytest.raises(ConfigError, match="^workspace.threads: stage 'trajectory' reads it but does not declare"):
+        float(v.workspace.threads)
+    with pytest.raises(ConfigError, match="^ship: stage 'trajectory' reads it but does not declare it"):
+        v.ship
+    bem = view(_cfg("trajectory=perry_ss6_bem"), resolve(registry(), _cfg("trajectory=perry_ss6_bem"))["trajectory"])
+    assert "ship" in bem
     with pytest.raises(ConfigError, match="^controller: stage 'trajectory' reads it but does not declare it"):
         v.controller
     assert type(view(_cfg(), registry()["control"]).controller) is EsClfQp   # a typed group: its kind's object

@@ -6,7 +6,7 @@ import pandas as pd
 import pytest
 
 from pipeline.engine.config import compose_group
-from pipeline.engine.runner import plan, registry, resolve_needs
+from pipeline.engine.runner import plan, registry, resolve
 from tests.helpers import cli_error, metrics, run_in_process
 
 COARSE = ("ship.mesh.panels_length=16", "ship.mesh.panels_girth=5", "ship.mesh.panels_lid=2",
@@ -63,7 +63,7 @@ def test_only_ship_bem_pulls_in_the_hydro_stage():
     known = registry()
     for preset, expect in (("perry_ss6", False), ("perry_ss6_paper", False), ("perry_ss6_bem", True)):
         cfg = OmegaConf.create({"trajectory": compose_group("trajectory", preset)})
-        names = [s.name for s in plan(["trajectory"], resolve_needs(known, cfg))]
+        names = [s.name for s in plan(["trajectory"], resolve(known, cfg))]
         assert ("hydro" in names) is expect, preset
     assert "hydro" not in [s.name for s in plan([], known)]
 
