@@ -297,6 +297,9 @@ class Unread:
     def _raise(self, *_: Any) -> Any:
         raise self._error
 
+    def __deepcopy__(self, memo: dict[int, Any]) -> Unread:   # dataclasses.asdict copies it: the use raises
+        return self
+
     __bool__ = __float__ = __int__ = __index__ = __iter__ = __len__ = __getitem__ = __eq__ = __lt__ = __gt__ = _raise
     __le__ = __ge__ = __add__ = __radd__ = __sub__ = __rsub__ = __mul__ = __rmul__ = __truediv__ = __format__ = _raise
     __hash__ = None  # type: ignore[assignment]   # unhashable, as any use

@@ -144,3 +144,14 @@ def test_a_stage_sees_only_what_keys_it():
     with pytest.raises(ConfigError, match="^controller: stage 'trajectory' reads it but does not declare it"):
         v.controller
     assert type(view(_cfg(), registry()["control"]).controller) is EsClfQp   # a typed group: its kind's object
+
+
+def test_a_typed_group_read_field_by_field_is_its_object_with_the_rest_unread():
+    """The design search reads four landing keys: it gets a Landing whose other fields raise on any use, also
+    after ``as_dict`` (``dataclasses.asdict`` copies them)."""
+    landing = view(_cfg(), registry()["design"]).landing
+    assert landing.mass_kg == _cfg().landing.mass_kg and landing.payload == _cfg().landing.payload
+    for use in (lambda: len(landing.policies), lambda: landing.as_dict()["hover"]["altitude_m"],
+                lambda: bool(landing.announced)):
+        with pytest.raises(ConfigError, match="^landing.(policies|hover|announced): stage 'design' reads it but"):
+            use()
