@@ -8,6 +8,7 @@ import signal
 import sys
 import time
 from pathlib import Path
+from typing import Any, cast
 
 import hydra
 from hydra.core.hydra_config import HydraConfig
@@ -19,8 +20,8 @@ from omegaconf.errors import OmegaConfBaseException
 
 from pipeline.engine import config, interrupt
 from pipeline.engine.artifacts import ROOT, code_version, package_versions
-from pipeline.errors import PipelineError
 from pipeline.engine.runner import run_stages
+from pipeline.errors import PipelineError
 
 log = logging.getLogger("pipeline")
 
@@ -36,6 +37,7 @@ def app(cfg: DictConfig) -> None:
     multirun = HydraConfig.get().mode == RunMode.MULTIRUN
     try:
         config.validate(cfg)
+        record: dict[str, Any]
         record = {"code": code_version(), "packages": package_versions(), "python": sys.version.split()[0],
                   "started": time.strftime("%Y-%m-%dT%H:%M:%S"), "run_dir": str(run_dir),
                   "overrides": list(HydraConfig.get().overrides.task)}
@@ -69,7 +71,7 @@ def user_error(exc: BaseException) -> str | None:
         text = one_line(exc)
     elif isinstance(exc, OSError) or isinstance(exc.__cause__, OSError) and "configure handler" in str(exc):
         # (logging.config's "Unable to configure handler 'file'": Hydra could not open the run log)
-        err = exc if isinstance(exc, OSError) else exc.__cause__
+        err = exc if isinstance(exc, OSError) else cast(OSError, exc.__cause__)
         text = f"{err.filename or 'output'}: cannot write ({err.strerror or err}); check free space and permissions"
     elif isinstance(exc, AssertionError) and (override := _failed_override(exc)) is not None:
         text = (f"{override.key_or_group}: cannot be set, a node above it is null; set that whole node instead "

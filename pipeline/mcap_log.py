@@ -75,7 +75,7 @@ def vec3(x: float, y: float, z: float) -> dict[str, float]:
 
 def quat_xyzw(R: np.ndarray) -> dict[str, float]:
     """Foxglove ``Quaternion`` of a rotation matrix (w >= 0)."""
-    return dict(zip("xyzw", map(float, quaternion_xyzw(R))))
+    return dict(zip("xyzw", map(float, quaternion_xyzw(R)), strict=True))
 
 
 def pose(p: np.ndarray, R: np.ndarray) -> dict[str, Any]:
@@ -86,7 +86,7 @@ def pose(p: np.ndarray, R: np.ndarray) -> dict[str, Any]:
 class McapLog:
     """Write JSON messages to one MCAP file; use as a context manager."""
 
-    def __init__(self, path: Path, metadata: dict[str, str] | None = None) -> None:
+    def __init__(self, path: Path, metadata: dict[str, dict[str, str]] | None = None) -> None:
         self.path = Path(path)
         self._stream = self.path.open("wb")
         self._writer = Writer(self._stream)
@@ -120,7 +120,7 @@ class McapLog:
         self._writer.finish()
         self._stream.close()
 
-    def __enter__(self) -> "McapLog":
+    def __enter__(self) -> McapLog:
         return self
 
     def __exit__(self, exc_type: type[BaseException] | None, exc: BaseException | None,

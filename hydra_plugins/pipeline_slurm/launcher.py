@@ -22,8 +22,9 @@ import os
 import shutil
 import subprocess
 import time
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any
 
 from hydra.core.singleton import Singleton
 from hydra.core.utils import JobReturn, JobStatus, filter_overrides
@@ -161,14 +162,14 @@ class SlurmLauncher(submitit_launcher.SlurmLauncher):
             os.chmod(sweep_dir, mode=int(str(self.config.hydra.sweep.mode), 8))
         log.info(f"Submitit '{self._EXECUTOR}' sweep output dir : {sweep_dir}")
         nums = [initial_job_idx + i for i in range(len(job_overrides))]
-        for num, overrides in zip(nums, job_overrides):
+        for num, overrides in zip(nums, job_overrides, strict=True):
             log.info(f"\t#{num} : {' '.join(filter_overrides(overrides))}")
         state = Singleton.get_state()
         jobs = executor.map_array(self, [list(o) for o in job_overrides], ["hydra.sweep.dir"] * len(nums), nums,
                                   [f"job_id_for_{n}" for n in nums], [state] * len(nums))
         rows = wait(jobs)
         returns, records = [], []
-        for num, overrides, job in zip(nums, job_overrides, jobs):
+        for num, overrides, job in zip(nums, job_overrides, jobs, strict=True):
             row = rows.get(job.job_id, {"job_id": job.job_id, "state": "UNKNOWN", "node": "", "elapsed": ""})
             records.append({"num": num, "overrides": list(overrides), "array_id": job.job_id, **row})
             if _result_file(job, row["state"]) is not None:

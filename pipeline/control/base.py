@@ -10,7 +10,7 @@ from __future__ import annotations
 import logging
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import casadi as ca
 import numpy as np
@@ -21,6 +21,9 @@ from pipeline.control.qp import DenseQP
 from pipeline.rig.kinematics import wrap_angle
 from pipeline.rig.rotation import rotation_rpy
 from pipeline.rig.statics import gravity_wrench, min_std_tensions
+
+if TYPE_CHECKING:   # simulate imports this module
+    from pipeline.control.simulate import Reference
 
 log = logging.getLogger(__name__)
 
@@ -115,7 +118,7 @@ class TensionController(ABC):
                                self.hi)[0]
         return tau if np.all(np.isfinite(tau)) else self.tau_mid.copy()
 
-    def preview(self, ref: "Reference") -> None:  # noqa: F821 (simulate.Reference; import cycle)
+    def preview(self, ref: Reference) -> None:  # noqa: B027 (an optional hook: the default ignores the preview)
         """Called once by simulate() with the whole reference before the run; a controller that looks ahead
         (mpc) stores what it needs, the others ignore it."""
 

@@ -22,7 +22,10 @@ from pipeline.control.qp import DenseQP
 class PdTensionDistribution(TensionController):
     """Computed-torque PD + minimum-deviation feasible tension distribution."""
 
-    def __init__(self, model: PlatformModel, params: config.PdTensionDistribution, model_mass: float | None = None) -> None:
+    qp: DenseQP
+
+    def __init__(self, model: PlatformModel, params: config.PdTensionDistribution,
+                 model_mass: float | None = None) -> None:
         super().__init__(model, params, model_mass)
         self.clf_rate = 0.0
         self._data = self._build(model, params)
@@ -44,5 +47,6 @@ class PdTensionDistribution(TensionController):
         J, w, V = (np.asarray(v) for v in self._data(x, ref, self.model_mass))
         w = w.ravel()
         res = self.qp.solve(self.H, self.g, J, w, w, self.lbz, self.ubz)
+        assert self._hold is not None   # step() sets it before _solve
         tau = res.z if res.ok else self._hold
         return tau, StepInfo(res.ok, float(V.item()), 0.0, 0.0, res.solve_us)

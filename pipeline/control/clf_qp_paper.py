@@ -38,9 +38,10 @@ from pipeline.control.plant import PlatformModel
 from pipeline.control.qp import DenseQP
 
 
-
 class ClfQpPaper(TensionController):
     """Eq. (2.7) with the wrench equality (see module docstring for what it can and cannot do)."""
+
+    qp: DenseQP
 
     def __init__(self, model: PlatformModel, params: config.ClfQpPaper, model_mass: float | None = None) -> None:
         super().__init__(model, params, model_mass)
@@ -69,6 +70,8 @@ class ClfQpPaper(TensionController):
     def _solve(self, t: float, x: np.ndarray, ref: np.ndarray) -> tuple[np.ndarray, StepInfo]:
         A, lba, uba, V, LfV = (np.asarray(v) for v in self._data(x, ref, self.model_mass))
         res = self.qp.solve(self.H, self.g, A, lba.ravel(), uba.ravel(), self.lbz, self.ubz)
+        assert self._hold is not None   # step() sets it before _solve
         tau = res.z[:self.m] if res.ok else self._hold
         vdot = float(LfV.item()) + float(A[6, :self.m] @ tau)
-        return tau, StepInfo(res.ok, float(V.item()), vdot, float(res.z[self.m]) if res.ok else float("nan"), res.solve_us)
+        return tau, StepInfo(res.ok, float(V.item()), vdot, float(res.z[self.m]) if res.ok else float("nan"),
+                             res.solve_us)

@@ -8,7 +8,6 @@ controllers (CasADi) import it, never the other way round.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import List
 
 from omegaconf import MISSING
 
@@ -48,7 +47,8 @@ class Controller:
         positive(vars(self), GROUP, "rate_hz", "plant_dt_s")
         ratio = 1.0 / (self.rate_hz * self.plant_dt_s)
         require(round(ratio) >= 1 and abs(ratio - round(ratio)) < 1e-9, "controller.rate_hz",
-                f"must divide the plant rate 1/controller.plant_dt_s = {1.0 / self.plant_dt_s:g} Hz; got {self.rate_hz} "
+                f"must divide the plant rate 1/controller.plant_dt_s = {1.0 / self.plant_dt_s:g} Hz; "
+                f"got {self.rate_hz} "
                 "(e.g. 10, 100 or 1000 Hz with a 1 ms plant step)")
 
 
@@ -77,7 +77,7 @@ class EsClfQp(Observed):
     q_vel: float = MISSING             # CARE weight on the velocity error
     r_input: float = MISSING           # CARE weight on the virtual input μ
     epsilon: float = MISSING           # RES-CLF time scale ε: gains ×1/ε², decay ×1/ε
-    tracking_weights: List[float] = MISSING  # W on μ − μ* per DOF (surge..yaw): which DOF gives way when infeasible
+    tracking_weights: list[float] = MISSING  # W on μ − μ* per DOF (surge..yaw): which DOF gives way when infeasible
 
     def __post_init__(self) -> None:
         super().__post_init__()

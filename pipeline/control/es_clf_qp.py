@@ -1,4 +1,5 @@
-"""Rapidly exponentially stabilising CLF-QP (Ames et al. 2014; Galloway et al. 2015) for the platform of any cable robot.
+"""Rapidly exponentially stabilising CLF-QP (Ames et al. 2014; Galloway et al. 2015) for the platform of any cable
+robot.
 
 Feedback-linearised error dynamics. With the control-affine model q̈ = a₀(q, q̇) + B(q) τ + d̂ (plant.py;
 d̂ the disturbance estimate below) and the reference (q_d, q̇_d, q̈_d), the virtual input
@@ -52,9 +53,9 @@ from scipy.linalg import solve_continuous_are
 
 from pipeline.control import config
 from pipeline.control.base import StepInfo, TensionController, pose_error_sx
+from pipeline.control.observer import DisturbanceObserver
 from pipeline.control.plant import PlatformModel
 from pipeline.control.qp import DenseQP
-
 
 
 def care_clf(q_pos: float, q_vel: float, r_input: float) -> tuple[np.ndarray, np.ndarray, float]:
@@ -72,6 +73,9 @@ def care_clf(q_pos: float, q_vel: float, r_input: float) -> tuple[np.ndarray, np
 
 class EsClfQp(TensionController):
     """RES-CLF-QP tension controller with a disturbance observer (see module docstring)."""
+
+    qp: DenseQP
+    observer: DisturbanceObserver
 
     def __init__(self, model: PlatformModel, params: config.EsClfQp, model_mass: float | None = None) -> None:
         super().__init__(model, params, model_mass)
@@ -129,6 +133,7 @@ class EsClfQp(TensionController):
         H, g, row, uba, V, vdot0, a0, B, B_theta = (np.asarray(v) for v in
                                                    self._data(x, ref, self.model_mass, obs.dhat))
         res = self.qp.solve(H, g, row, np.array([-np.inf]), uba.ravel(), self.lbz, self.ubz)
+        assert self._hold is not None   # step() sets it before _solve
         tau = res.z[:self.m] if res.ok else self._hold
         row = row.ravel()
         self._prev = (t, x[6:].copy(), a0.ravel() + B @ tau, B_theta @ tau)

@@ -52,7 +52,7 @@ def tensions_figure(sim: SimResult, rig: Rig, landing: Landing | None, spans: li
     fig, axes = plt.subplots(len(groups), 1, figsize=(10, 3 * len(groups)), sharex=True, squeeze=False)
     axes = axes[:, 0]
     t = sim.t[sim.idx]
-    for ax, (name, sel) in zip(axes, groups.items()):
+    for ax, (name, sel) in zip(axes, groups.items(), strict=True):
         for i in np.flatnonzero(sel):
             ax.step(t, sim.tau[:, i], where="post", lw=0.8, label=f"cable {i + 1}")
         for lim in np.unique(np.r_[rig.tension_min[sel], rig.tension_max[sel]]):
@@ -111,7 +111,7 @@ def comparison_tensions_figure(runs: dict[str, tuple[np.ndarray, np.ndarray]], r
     """The cable tensions of each run (name -> (t (K,), τ (K, m)) at the control steps), one panel per run, with the
     tension limits (dotted)."""
     fig, axes = plt.subplots(len(runs), 1, figsize=(10, 3 * len(runs)), sharex=True, squeeze=False)
-    for ax, (name, (t, tau)) in zip(axes[:, 0], runs.items()):
+    for ax, (name, (t, tau)) in zip(axes[:, 0], runs.items(), strict=True):
         for i in range(tau.shape[1]):
             ax.step(t, tau[:, i], where="post", lw=0.7, label=f"cable {i + 1}")
         for lim in np.unique(np.r_[rig.tension_min, rig.tension_max]):

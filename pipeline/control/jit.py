@@ -27,7 +27,7 @@ def compile_functions(groups: list[list[ca.Function]], directory: str, flags: li
         except OSError as exc:
             raise RuntimeError(f"{compiler}: {exc}") from None
     errors = [proc.communicate()[1] for proc in running]
-    for proc, err in zip(running, errors):
+    for proc, err in zip(running, errors, strict=True):
         if proc.returncode != 0:
             raise RuntimeError(f"{compiler} exited {proc.returncode}: {err.strip()[-300:]}")
-    return [[ca.external(f.name(), str(lib)) for f in group] for group, lib in zip(groups, libraries)]
+    return [[ca.external(f.name(), str(lib)) for f in group] for group, lib in zip(groups, libraries, strict=True)]

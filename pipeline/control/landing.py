@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass, field, replace
-from typing import TYPE_CHECKING, Any, ClassVar, List
+from typing import TYPE_CHECKING, Any, ClassVar
 
 from omegaconf import MISSING
 
@@ -30,9 +30,9 @@ ESTIMATORS = ("paper", "fitEllipse", "fitEllipseDirect", "ippe", "sqpnp")
 class Drone:
     """The landed drone as a rigid body (``landing.payload: rigid``); its mass is ``landing.mass_kg``."""
 
-    inertia_kgm2: List[List[float]] = MISSING  # about its CoM, body axes (kg m^2)
+    inertia_kgm2: list[list[float]] = MISSING  # about its CoM, body axes (kg m^2)
     com_height_m: float = MISSING      # CoM above its feet = above the deck's top face once landed
-    feet_m: List[List[float]] = MISSING  # feet [x, y] about the CoM's vertical (m)
+    feet_m: list[list[float]] = MISSING  # feet [x, y] about the CoM's vertical (m)
     deck_margin_m: float = MISSING     # a buildable deck: at least the feet's extent + 2 x this margin
 
 
@@ -118,7 +118,7 @@ class Landing:
     payload: str = MISSING     # point_mass (at the platform's CoM, the paper's reading) | rigid (landing.drone on deck)
     drone: Drone = field(default_factory=Drone)
     # --- the drone-landing experiment (stage landing, pipeline/landing/) ---
-    policies: List[str] = MISSING      # immediate | threshold | predictive | oracle
+    policies: list[str] = MISSING      # immediate | threshold | predictive | oracle
     landings: int = MISSING            # landings per policy: one per sea, seeds seed .. seed + landings - 1
     seed: int = MISSING                # the first sea seed (replaces trajectory.seed); landing i uses seed + i
     plant: str = MISSING               # the plant the rig runs on: ideal

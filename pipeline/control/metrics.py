@@ -23,7 +23,7 @@ def _dof_dict(values: np.ndarray) -> dict[str, float]:
     """Per-DOF values with the rotations converted to degrees."""
     out = np.array(values, dtype=float)
     out[3:] = np.rad2deg(out[3:])
-    return {k: float(v) for k, v in zip(DOF_KEYS, out)}
+    return {k: float(v) for k, v in zip(DOF_KEYS, out, strict=True)}
 
 
 def ranges(t: np.ndarray, mask: np.ndarray, gap: float) -> list[list[float]]:
@@ -48,7 +48,7 @@ def tracking(err: np.ndarray, ref: Reference, mask: np.ndarray | None = None) ->
     rmse = np.sqrt(np.mean(err[m] ** 2, axis=0))
     ptp = np.ptp(ref.pose, axis=0)
     nrmse = np.where(ptp > 0, 100.0 * rmse / np.where(ptp > 0, ptp, 1.0), 0.0)
-    return {"rmse": _dof_dict(rmse), "nrmse_pct": {k: float(v) for k, v in zip(DOF_KEYS, nrmse)}}
+    return {"rmse": _dof_dict(rmse), "nrmse_pct": {k: float(v) for k, v in zip(DOF_KEYS, nrmse, strict=True)}}
 
 
 def tensions(sim: SimResult, groups: dict[str, np.ndarray], lo: np.ndarray, hi: np.ndarray) -> dict[str, object]:

@@ -77,19 +77,20 @@ def rk4_step_functions(model: PlatformModel, h: float) -> StepFunctions:
                            ca.SX.sym("out", NX))
     Ex = ca.DM.eye(NX + nu + 1)[:NX, :]
     step = ca.Function("step", [x, tau, m], [rk4_sx(f, x, h, tau, m)], ["x", "tau", "m"], ["xf"])
-    ys, Ys, A, Ks = [x], [Ex], [], []
+    ys, A, Ks = [x], [], []
+    Ys: list[ca.DM | ca.SX] = [Ex]
     for i in range(4):
-        if i:
-            ys.append(x + C[i] * h * k)
-            Ys.append(Ex + C[i] * h * Ks[-1])
         k, fy, K = stage(ys[i], Ys[i], tau, m)
         A.append(fy)
         Ks.append(K)
-    Phi_z = Ex + h * sum(b * K for b, K in zip(B, Ks))
+        if i < 3:
+            ys.append(x + C[i + 1] * h * k)
+            Ys.append(Ex + C[i + 1] * h * K)
+    Phi_z = Ex + h * sum(b * K for b, K in zip(B, Ks, strict=True))
     jac_step = ca.Function("jac_step", [x, tau, m, out], [Phi_z[:, :NX], Phi_z[:, NX:NX + nu], Phi_z[:, NX + nu]])
-    mu = [None, None, None, h * B[3] * lam]
+    mu = [h * B[3] * lam]                                                # μ₃, then μ₂, μ₁, μ₀ put in front
     for i in (2, 1, 0):
-        mu[i] = h * B[i] * lam + C[i + 1] * h * (A[i + 1].T @ mu[i + 1])
+        mu.insert(0, h * B[i] * lam + C[i + 1] * h * (A[i + 1].T @ mu[0]))
     H = ca.triu(fww(x, tau, m, mu[0]))                                    # Z₁ = I
     for i in (1, 2, 3):
         H = H + cong(Ys[i][:, :NX + nu], fww(ys[i], tau, m, mu[i]))

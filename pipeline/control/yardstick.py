@@ -8,6 +8,7 @@ import numpy as np
 
 from pipeline.errors import DataError
 from pipeline.motion.names import RANGE_KEYS as DOFS
+
 PROJECT = Path(__file__).resolve().parents[2]
 
 

@@ -14,6 +14,7 @@ from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
 from pipeline.rig.geometry import Rig  # noqa: E402
 from pipeline.rig.scene import cable_segments, frame_segments  # noqa: E402
 
+
 def box_corners(half: np.ndarray) -> np.ndarray:
     """(8,3) corners of the box with half extents ``half`` (index bits: x, y, z)."""
     s = np.array(np.meshgrid([-1.0, 1.0], [-1.0, 1.0], [-1.0, 1.0], indexing="ij")).reshape(3, -1).T
@@ -46,6 +47,7 @@ def pareto_figure(points: np.ndarray, front: np.ndarray, labelled: Mapping[str, 
 
 
 def _platform(ax, rig: Rig, p: np.ndarray) -> None:
+    assert rig.platform_box is not None   # a design's rig has its platform box
     corners = p + box_corners(rig.platform_box)
     ax.add_collection3d(Poly3DCollection([corners[list(f)] for f in FACES], facecolor="tab:orange", alpha=0.35,
                                          edgecolor="k", linewidth=0.5))
@@ -69,6 +71,7 @@ def rig_figure(rig: Rig, title: str, kinds: Sequence[str]) -> Figure:
     ax.set_title(f"{title}: rig at home", fontsize=9)
     ax2 = fig.add_subplot(1, 2, 2, projection="3d")
     _platform(ax2, rig, p)
+    assert rig.platform_box is not None
     reach = 1.5 * float(np.max(rig.platform_box))
     for i, (a, b) in enumerate(seg):
         u = (b - a) / np.linalg.norm(b - a)

@@ -18,8 +18,8 @@ from pipeline.motion.trajectory import Trajectory
 from pipeline.rig.capacity import capacity_margin
 from pipeline.rig.dynamics import PlatformModel
 from pipeline.rig.geometry import Rig
-from pipeline.rig.workspace import check_poses
 from pipeline.rig.rotation import rotation_rpy
+from pipeline.rig.workspace import check_poses
 
 
 @dataclass(frozen=True)

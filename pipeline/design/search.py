@@ -28,13 +28,22 @@ from optuna.trial import FrozenTrial, Trial, TrialState
 
 from pipeline.control.simulate import Landing, plant_mass
 from pipeline.design import objectives
-from pipeline.design.space import (KINDS, MEMBERS, PATTERNS, Base, Design, builder_violation, cables, design_rig,
-                                   from_choices,
-                                   group_of, pattern_kinds)
+from pipeline.design.space import (
+    KINDS,
+    MEMBERS,
+    PATTERNS,
+    Base,
+    Design,
+    builder_violation,
+    cables,
+    design_rig,
+    from_choices,
+    group_of,
+    pattern_kinds,
+)
 from pipeline.motion.trajectory import Trajectory
 from pipeline.rig.geometry import RigError
 from pipeline.rig.parts import Drone, loaded
-
 
 OBJECTIVES = {"worst_case_pct": "maximize", "reference_infeasible_pct": "minimize",
               "wrench_worst_case_pct": "maximize"}
@@ -142,7 +151,8 @@ def evaluate(design: Design, setup: Setup, name: str = "candidate") -> dict[str,
                                               setup.stride, mass)
     buildable = (why is None) if setup.base.parts is not None else (False if why else None)   # None: not checked
     return {"buildable": buildable, **({"builder": why} if why else {}), "mass_model": mass_model,
-            "mass_kg": round(rig.mass, 6), "worst_case_pct": shares.worst, "reference_infeasible_pct": round(100.0 * float(bad.mean()), 3),
+            "mass_kg": round(rig.mass, 6), "worst_case_pct": shares.worst,
+            "reference_infeasible_pct": round(100.0 * float(bad.mean()), 3),
             "wrench_worst_case_pct": shares.worst_wrench, "feasible_pct": shares.feasible_pct,
             "feasible_wrench_pct": shares.feasible_wrench_pct}
 
@@ -253,7 +263,7 @@ def run(study: optuna.Study, space: Space, names: Sequence[str], budget: Budget,
             batch.append((trial._trial_id, trial.number, suggest(trial, space)))
         designs = [d for *_, d in batch]
         results = list(execute.map(evaluate_one, designs)) if execute else [evaluate_one(d) for d in designs]
-        for (trial_id, number, _), result in zip(batch, results):
+        for (trial_id, number, _), result in zip(batch, results, strict=True):
             _tell(study, trial_id, number, result, names, budget)
         evaluated += len(batch)
         if progress:
@@ -274,7 +284,7 @@ def pareto(trials: Sequence[FrozenTrial], names: Sequence[str], feasible_only: b
             and (not feasible_only or max(_constraints(t)) <= 0)]
     values = [sign * np.asarray(t.values) for t in done]
     front, seen = [], set()
-    for t, v in zip(done, values):
+    for t, v in zip(done, values, strict=True):
         if tuple(v) in seen or any(dominates(u, v) for u in values):
             continue
         seen.add(tuple(v))

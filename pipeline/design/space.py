@@ -57,10 +57,10 @@ class Base:
     parts: Mapping[str, Any] | None = None   # the base's rig.platform (deck, hardware, parts): the parts mass model
 
     @classmethod
-    def of(cls, rig: Rig, parts: Mapping[str, Any] | None = None) -> "Base":
+    def of(cls, rig: Rig, parts: Mapping[str, Any] | None = None) -> Base:
         if "frame_size" not in rig.params:
             raise ValueError(f"{rig.name}: the design search needs a cube-family base rig (rig.family: cube)")
-        return cls(rig.params["frame_size"], rig.mass, np.asarray(rig.tension_min), np.asarray(rig.tension_max),
+        return cls(float(rig.params["frame_size"]), rig.mass, np.asarray(rig.tension_min), np.asarray(rig.tension_max),
                    rig.cable_diameter, rig.youngs_modulus, rig.gravity, parts)
 
 
@@ -119,7 +119,7 @@ def pulley_points(frame_size: float, design: Design) -> np.ndarray:
     """a_i (m,3): the corner pulleys of pipeline.rig.cube moved by each cable's travel along its member."""
     a = cube.pulley_positions(frame_size).copy()
     s = corner_signs()
-    for i, (member, t) in enumerate(zip(design.members, design.travel)):
+    for i, (member, t) in enumerate(zip(design.members, design.travel, strict=True)):
         k = MEMBERS.index(member)
         a[i, k] -= t * s[i, k]
     return a
@@ -140,7 +140,7 @@ def design_rig(name: str, design: Design, base: Base, check_builder: bool = True
                 bounds=[[-L / 2, L / 2], [-L / 2, L / 2], [0.0, L]], floor_z=0.0,
                 platform_box=np.array([design.width, design.width, design.height]) / 2.0,
                 groups={"upper": range(CORNERS), "lower": range(CORNERS, cables())},
-                params=dict(zip(cube.PARAMS, (L, design.width, design.height, design.attach_offset))))
+                params=dict(zip(cube.PARAMS, (L, design.width, design.height, design.attach_offset), strict=True)))
 
 
 def _parts(design: Design, base: Base) -> tuple[list[parts.Part], np.ndarray, np.ndarray]:
@@ -176,8 +176,8 @@ def pattern_kinds(pattern: str) -> tuple[str, ...]:
 
 def of_cube(rig: Rig) -> Design:
     """A cube-family rig (cross-connected, corner pulleys) as a point of the space."""
-    w, c = rig.params["width"], rig.params["attach_offset"]
-    return Design(w, rig.params["height"], 2.0 * c / w, pattern_kinds("cross"), ("z",) * rig.m, (0.0,) * rig.m)
+    w, c = float(rig.params["width"]), float(rig.params["attach_offset"])
+    return Design(w, float(rig.params["height"]), 2.0 * c / w, pattern_kinds("cross"), ("z",) * rig.m, (0.0,) * rig.m)
 
 
 def is_cube(design: Design) -> bool:
@@ -198,13 +198,15 @@ def rig_config(name: str, design: Design, rig: Rig, platform_parts: Mapping[str,
                 "platform": {"width": design.width, "height": design.height, "attach_offset": design.attach_offset,
                              "mass": rig.mass, **({"mass_model": "parts", **platform_parts} if platform_parts else {})},
                 "cable": cable, "tension": tension}
+    box = rig.platform_box
+    assert box is not None   # a design's rig has its platform box
     return {**head, "family": "explicit",
             "cables": {"anchors": _rows(rig.pulleys), "attachments": _rows(rig.attachments),
                        "tension_min": None if uniform else rig.tension_min.tolist(),
                        "tension_max": None if uniform else rig.tension_max.tolist(),
                        "groups": {g: np.flatnonzero(mask).tolist() for g, mask in rig.groups.items()}},
             "platform": {"mass": rig.mass, "com": rig.com.tolist(), "inertia": _rows(rig.inertia),
-                         "box": (2.0 * rig.platform_box).tolist()},
+                         "box": (2.0 * box).tolist()},
             "frame": {"bounds": _rows(rig.bounds), "floor_z": rig.floor_z},
             "home": {"position": rig.home.tolist(), "rpy_deg": np.rad2deg(rig.home_rpy).tolist()},
             "cable": cable, "tension": tension}

@@ -5,16 +5,17 @@ import json
 import logging
 import math
 import subprocess
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
 from importlib import metadata
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Iterable, Iterator, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar
 
 import numpy as np
 from omegaconf import OmegaConf
 
-from pipeline.errors import DataError, StageError, require_finite
 from pipeline.engine.keys import nonfinite
+from pipeline.errors import DataError, StageError, require_finite
 from pipeline.mcap_log import McapLog
 
 if TYPE_CHECKING:  # pandas (0.3 s to import) only where a table is read: a cached stage never is
@@ -139,7 +140,7 @@ class StageContext:
 
     def mcap(self) -> McapLog:
         """The stage's MCAP file ``<stage>.mcap``, with the resolved config as metadata."""
-        plain = getattr(self.cfg, "plain", None)   # a stage's view (pipeline.engine.runner.StageConfig), or a DictConfig
+        plain = getattr(self.cfg, "plain", None)   # a stage's view (pipeline.engine.runner.StageConfig) or DictConfig
         config = OmegaConf.to_yaml(plain if plain is not None else self.cfg, resolve=True)
         return _FiniteLog(self.out / f"{self.name}.mcap", metadata={"config": {"yaml": config}})
 

@@ -37,7 +37,7 @@ def typed(group: str, node: DictConfig) -> Any:
         require(not extra, f"{group}.{extra[0] if extra else ''}",
                 f"is not a key of {cls.__name__} (conf/{group}/); remove it, or choose the option that has it")
         if getattr(module, "TYPES_ITS_CHILDREN", False):   # a dict of other groups' configs: its dataclass types them
-            node = OmegaConf.merge(OmegaConf.structured(cls), OmegaConf.to_container(node))
+            node = cast(DictConfig, OmegaConf.merge(OmegaConf.structured(cls), OmegaConf.to_container(node)))
     else:
         kinds = getattr(module, "KINDS", None)
         if kinds is None:

@@ -26,19 +26,20 @@ import os
 import shutil
 import time
 import uuid
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 from filelock import FileLock
 from omegaconf import DictConfig, OmegaConf
 
-from pipeline.engine import config as configs
 from pipeline import schemas
+from pipeline.engine import config as configs
 from pipeline.engine import interrupt
 from pipeline.engine.artifacts import ROOT, StageContext, dump_json, load_json
-from pipeline.errors import ConfigError, DataError, PipelineError
 from pipeline.engine.keys import walk
+from pipeline.errors import ConfigError, DataError, PipelineError
 
 __all__ = ["Stage", "StageContext", "stage", "registry", "plan", "run_stages", "view"]
 log = logging.getLogger(__name__)
@@ -87,11 +88,13 @@ def registry() -> dict[str, Stage]:
     found: dict[str, Stage] = {}
     for path in sorted((ROOT / "stages").glob("*.py")):
         for node in ast.walk(ast.parse(path.read_text())):
-            for dec in getattr(node, "decorator_list", []):
+            if not isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+                continue
+            for dec in node.decorator_list:
                 if isinstance(dec, ast.Call) and isinstance(dec.func, ast.Name) and dec.func.id == "stage":
                     name, *rest = (ast.literal_eval(a) for a in dec.args)
-                    kw = dict(zip(("reads", "needs"), rest), **{k.arg: ast.literal_eval(k.value)
-                                                                for k in dec.keywords})
+                    kw = dict(zip(("reads", "needs"), rest, strict=False), **{k.arg: ast.literal_eval(k.value)
+                                                                for k in dec.keywords if k.arg})
                     found[name] = Stage(name, tuple(kw.pop("reads", ())), tuple(kw.pop("needs", ())),
                                         f"stages.{path.stem}", node.name, **kw)
     return dict(sorted(found.items()))
@@ -159,7 +162,7 @@ def _imports(path: Path) -> frozenset[str]:
     return _imports_in(path.read_text())
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _imports_in(source: str) -> frozenset[str]:
     """The project modules a source imports (memoised on the source text: a sweep's jobs and the stages of one
     run digest the same files again)."""
@@ -267,7 +270,7 @@ def view(cfg: DictConfig, st: Stage) -> StageConfig:
     node = OmegaConf.create(plain)
     OmegaConf.set_struct(node, True)
     OmegaConf.set_readonly(node, True)
-    groups: dict[str, Any] = {k: node[k] for k in node}
+    groups: dict[str, Any] = {str(k): node[k] for k in node}
     for group in set(st.reads) & set(plain):        # whole groups: typed groups as their objects
         module = configs.module_of(group)
         if module is not None and hasattr(module, "build"):   # the rig: its Rig (pipeline/rig/config.py)
@@ -277,7 +280,7 @@ def view(cfg: DictConfig, st: Stage) -> StageConfig:
     return StageConfig(st.name, groups, plain)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def unkeyed() -> frozenset[str]:
     """Dotted paths of every group's ``setting()`` fields: handed to the stages, keying none."""
     from pipeline.engine.fields import unkeyed as of
@@ -467,7 +470,7 @@ def run_stages(cfg: DictConfig, run_dir: Path, record: dict[str, Any]) -> list[d
     cache = cache if cache.is_absolute() else ROOT / cache
     keys: dict[str, str] = {}
     inputs: dict[str, Path] = {}
-    records = []
+    records: list[dict[str, Any]] = []
     for i, st in enumerate(order, 1):
         start = time.perf_counter()
         upstream = {n: keys[n] for n in st.needs}

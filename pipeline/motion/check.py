@@ -6,8 +6,8 @@ from __future__ import annotations
 from typing import Any
 
 from pipeline import errors
-from pipeline.errors import ConfigError, require
 from pipeline.engine.keys import walk
+from pipeline.errors import ConfigError, require
 from pipeline.motion.names import DOFS, RANGE_KEYS, SPECTRA, TRANSLATIONS
 
 

@@ -12,8 +12,8 @@ not symmetric: its mean 4.5 mm is faded in with the sinusoid (the paper's Table 
 """
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 

@@ -5,8 +5,8 @@ down positive), pitch θ about y (bow down positive), yaw ψ about z (bow to por
 μ is the angle from the ship's x axis to the direction in which the waves *travel*, counter-clockwise seen
 from above: μ = 0 following seas, 90° beam seas travelling to port, 180° head seas (the convention of
 Fossen 2011, *Handbook of Marine Craft Hydrodynamics and Motion Control*, ch. 8, and of Lloyd 1989,
-*Seakeeping: Ship Behaviour in Rough Weather*). A regular wave of amplitude a, frequency ω and deep-water wave number k = ω²/g,
-seen from a ship at speed U, is
+*Seakeeping: Ship Behaviour in Rough Weather*). A regular wave of amplitude a, frequency ω and deep-water wave number
+k = ω²/g, seen from a ship at speed U, is
 
     η(x, y, t) = Re{a exp(i(ω_e t − k (x cos μ + y sin μ) + ε))},  ω_e = ω − ω² U cos μ / g,
 
@@ -36,7 +36,6 @@ the centre of gravity:
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Optional
 
 import numpy as np
 
@@ -47,7 +46,7 @@ GRAVITY = 9.80665
 class Mode:
     """Dynamics of one DOF: natural period (s) or None for the quasi-static response, damping ratio ζ."""
 
-    natural_period: Optional[float]
+    natural_period: float | None
     damping: float
 
 

@@ -75,7 +75,7 @@ class Components:
     def from_frame(cls, df: pd.DataFrame) -> Components:
         amp = df[[f"amp_{d}" for d in DOFS]].to_numpy(dtype=float)
         phase = df[[f"phase_{d}" for d in DOFS]].to_numpy(dtype=float)
-        return cls(*(df[name].to_numpy(dtype=float) for name in _SCALARS), amp=amp, phase=phase)
+        return cls(**{name: df[name].to_numpy(dtype=float) for name in _SCALARS}, amp=amp, phase=phase)
 
 
 def frequencies(band: tuple[float, float], n: int, u: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:

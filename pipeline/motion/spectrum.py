@@ -72,7 +72,7 @@ class WaveSpectrum:
         cuts = [c for c in (0.6 * wp, 0.9 * wp, 1.1 * wp, 1.5 * wp, 3.0 * wp) if lo < c < hi]
         edges = [lo, *cuts, hi]
         total = 0.0
-        for a, b in zip(edges[:-1], edges[1:]):
+        for a, b in zip(edges[:-1], edges[1:], strict=True):
             val, _ = integrate.quad(lambda w: w**n * float(f(np.array([w]))[0]), a, b, limit=200,
                                     epsabs=0.0, epsrel=1e-10)
             total += val

@@ -15,8 +15,8 @@ from pathlib import Path
 from pipeline.errors import PipelineError
 from pipeline.report.paper import PAPER_DIR
 from pipeline.report.run_report import build_run_report
-from pipeline.report.sweep import build_sweep_report
 from pipeline.report.rundir import is_run_dir, read_run, read_yaml
+from pipeline.report.sweep import build_sweep_report
 from pipeline.report.write import reports_root
 
 log = logging.getLogger("pipeline.report")

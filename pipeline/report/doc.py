@@ -8,13 +8,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Union
 
 
 @dataclass(frozen=True)
 class Link:
     text: str
-    target: Union[str, Path]   # "#anchor" or an absolute file Path
+    target: str | Path   # "#anchor" or an absolute file Path
 
 
 @dataclass(frozen=True)
@@ -23,8 +22,8 @@ class Tag:
     cls: str
 
 
-Inline = Union[str, Link, Tag]
-Cell = Union[Inline, list[Inline]]
+Inline = str | Link | Tag
+Cell = Inline | list[Inline]
 
 
 @dataclass(frozen=True)
@@ -62,10 +61,10 @@ class Code:
 @dataclass(frozen=True)
 class Details:
     summary: str
-    blocks: list["Block"] = field(default_factory=list)
+    blocks: list[Block] = field(default_factory=list)
 
 
-Block = Union[Heading, Para, Table, Figure, Code, Details]
+Block = Heading | Para | Table | Figure | Code | Details
 
 
 @dataclass

@@ -31,9 +31,10 @@ import csv
 import math
 import operator
 import re
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 from pipeline.errors import DataError
 from pipeline.report.values import fmt, is_number, lookup
@@ -214,9 +215,10 @@ def comparisons(rows: list[PaperRow], metrics: dict[str, Any]) -> tuple[list[Com
 def out_of_reach(comps: list[Comparison], bound: dict[str, Any] | None) -> list[Comparison]:
     """``comps`` with every missed tenfold-target row (target ``<= 0.1*paper`` on a Table 4.2 RMSE/NRMSE, or
     a threshold of TENFOLD on a sum S of six squared ratios) re-labelled "out of reach" when the bound stage's S*
-    (its metrics ``sum_sq``, converged; the bound of the same run's control stage) exceeds TENFOLD: then no controller at this rate
-    meets the tenfold target in all six DOFs at once. The detail gives S* and what is in reach, F* = √(6/S*)
-    (beating Table 4.2 by F* in every DOF at once). Other rows, and every row without such a bound, unchanged."""
+    (its metrics ``sum_sq``, converged; the bound of the same run's control stage) exceeds TENFOLD: then no controller
+    at this rate meets the tenfold target in all six DOFs at once. The detail gives S* and what is in reach,
+    F* = √(6/S*) (beating Table 4.2 by F* in every DOF at once). Other rows, and every row without such a bound,
+    unchanged."""
     if not bound or not bound.get("converged") or not is_number(bound.get("sum_sq")) or bound["sum_sq"] <= TENFOLD:
         return comps
     s = float(bound["sum_sq"])

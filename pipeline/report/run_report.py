@@ -7,7 +7,7 @@ from typing import Any
 
 import yaml
 
-from pipeline.report.doc import Code, Details, Document, Figure, Heading, Inline, Link, Para, Table, Tag, anchor
+from pipeline.report.doc import Cell, Code, Details, Document, Figure, Heading, Inline, Link, Para, Table, Tag, anchor
 from pipeline.report.paper import PAPER_DIR, Comparison, comparisons, load_paper, out_of_reach, paper_file
 from pipeline.report.rundir import RunInfo, StageRun, read_run
 from pipeline.report.values import flatten, fmt, fmt_signed
@@ -52,7 +52,7 @@ def status_counts(counts: dict[str, int]) -> str:
 
 
 def comparison_table(comps: list[Comparison]) -> Table:
-    rows = []
+    rows: list[list[Cell]] = []
     for c in comps:
         r = c.row
         ours = fmt(c.ours) if c.ours is not None else "—"
@@ -62,14 +62,15 @@ def comparison_table(comps: list[Comparison]) -> Table:
             diff = f"{fmt_signed(c.difference)} ({100 * c.difference / abs(r.paper):+.1f} %)"
         else:
             diff = fmt_signed(c.difference)
-        status = [Tag(c.status, STATUS_CLASS[c.status]), f" — {c.detail}" if c.detail else ""]
+        status: list[Inline] = [Tag(c.status, STATUS_CLASS[c.status]), f" — {c.detail}" if c.detail else ""]
         rows.append([r.item, r.source, fmt(r.paper), ours, r.unit, diff, status])
     return Table(["item", "source", "paper", "ours", "unit", "difference", "status"], rows)
 
 
 def headline_table(heads: list[tuple[str, Comparison]]) -> Table:
-    """One line per stage headline (rows marked ``headline`` in data/paper/): ours beside the paper's, with its status."""
-    rows = []
+    """One line per stage headline (rows marked ``headline`` in data/paper/): ours beside the paper's, with its
+    status."""
+    rows: list[list[Cell]] = []
     for stage, c in heads:
         ours = fmt(c.ours) if c.ours is not None else "—"
         unit = f" {c.row.unit}" if c.row.unit not in ("", "1") else ""
@@ -80,7 +81,7 @@ def headline_table(heads: list[tuple[str, Comparison]]) -> Table:
 
 
 def metrics_table(metrics: dict[str, Any], max_rows: int) -> tuple[Table, int]:
-    rows = [[path, value] for path, value in flatten(metrics)]
+    rows: list[list[Cell]] = [[path, value] for path, value in flatten(metrics)]
     return Table(["metric", "value"], rows[:max_rows]), max(0, len(rows) - max_rows)
 
 
@@ -123,7 +124,7 @@ def _stage_section(st: StageRun, paper_dir: Path, max_rows: int,
     label = f"{st.name}: metrics.json ({len(table.rows)} values{f', {cut} more not shown' if cut else ''})"
     blocks.append(Details(label, [table]))
     files = sorted(p for p in st.dir.iterdir() if p.is_file())
-    blocks.append(Para(["Files: "] + [x for p in files for x in (Link(p.name, p), " ")]))
+    blocks.append(Para(["Files: ", *(x for p in files for x in (Link(p.name, p), " "))]))
     return blocks, summary
 
 
@@ -146,7 +147,7 @@ def control_table(run: RunInfo) -> Table | None:
                                 "tension_tv_n": c.get("tension_tv_n"),
                                 "tension_step_max_n": c.get("tension_step_max_n"),
                                 "failures": c.get("qp_failures"), "solve_us": c.get("solve_us", {})}]
-    rows = []
+    rows: list[list[Cell]] = []
     for k in cases:
         solve = k.get("solve_us", {})
         rows.append([str(k.get("case", "?")), cell(k.get("S")), cell(Ss), cell(ratio(k.get("S"))),
@@ -175,7 +176,8 @@ def hydro_table(run: RunInfo) -> Table | None:
              WHY.get(dof, "")] for dof, c in comp.items()]
     return Table(["DOF", "BEM peak |H|", "closed-form peak |H|", "BEM peak ω (rad/s)", "closed-form peak ω (rad/s)",
                   "BEM σ", "closed-form σ", "why they differ"], rows,
-                 caption="At the closed-form preset's heading and speed (ship.closed_form: perry_ss6, 60°, 10 kn), CoG; "
+                 caption="At the closed-form preset's heading and speed (ship.closed_form: perry_ss6, 60°, 10 kn), "
+                         "CoG; "
                          "|H| in m/m or °/m, σ in m or ° in its long-crested sea (∫|H|²S dω)")
 
 

@@ -26,10 +26,10 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from pipeline.engine.artifacts import load_json
-from pipeline.report.doc import Code, Details, Document, Figure, Heading, Link, Para, Table, Tag, anchor
+from pipeline.report.doc import Cell, Code, Details, Document, Figure, Heading, Link, Para, Table, Tag, anchor
 from pipeline.report.paper import PAPER_DIR, Comparison, PaperRow, applies, compare, load_paper, paper_file
-from pipeline.report.rundir import RunInfo, StageRun, is_run_dir, read_run, read_yaml
 from pipeline.report.run_report import STATUS_CLASS, status_counts
+from pipeline.report.rundir import RunInfo, StageRun, is_run_dir, read_run, read_yaml
 from pipeline.report.values import flatten, fmt, fmt_signed, is_number, lookup
 from pipeline.report.write import write_document
 
@@ -102,7 +102,8 @@ def read_sweep(sweep_dir: Path) -> Sweep:
         runs.append(RunInfo(dir=sweep_dir / str(num), name=f"{sweep_dir.name}_{num}", record={}, stages=[],
                             overrides=[str(o) for o in slurm[num].get("overrides", [])], choices={}, config={},
                             job_num=num))
-    jobs = sorted((_slurm_job(r, _status(r), slurm.get(r.job_num)) for r in runs), key=lambda j: j.num)
+    jobs = sorted((_slurm_job(r, _status(r), None if r.job_num is None else slurm.get(r.job_num)) for r in runs),
+                  key=lambda j: j.num)
     hydra = (read_yaml(sweep_dir / "multirun.yaml") or {}).get("hydra", {})
     command = [str(o) for o in (hydra.get("overrides") or {}).get("task", [])]
     launcher = str((hydra.get("launcher") or {}).get("_target_", "unknown")).rsplit(".", 1)[-1]
@@ -190,6 +191,7 @@ def pivot_tables(p: Pivot) -> list[Table]:
                 a.append([Tag("—", "muted"), f" ({fmt(row.paper)})"])
                 b.append("—")
             else:
+                assert c.difference is not None   # compare() sets it with ours
                 a.append([Tag(fmt(c.ours), STATUS_CLASS[c.status]), f" ({fmt(row.paper)})"])
                 b.append(fmt_signed(round(c.difference, 6)))
         both.append(a)
@@ -198,6 +200,11 @@ def pivot_tables(p: Pivot) -> list[Table]:
     return [Table(head, both, caption=f"{p.source} regenerated — ours (paper); green: within the row's tolerance, "
                                       "orange: outside it, grey: not in this sweep"),
             Table(head, diff, caption=f"{p.source}: ours − paper")]
+
+
+def _ours(c: Comparison | None) -> float:
+    """Our value of a pivot cell, NaN where no job matched or it was not computed."""
+    return c.ours if c is not None and c.ours is not None else np.nan
 
 
 def pivot_figure(p: Pivot, path: Path) -> Path:
@@ -210,8 +217,7 @@ def pivot_figure(p: Pivot, path: Path) -> Path:
     lo, hi = np.inf, -np.inf
     for i, col in enumerate(p.columns):
         pos = x - 0.4 + width * (i + 0.5)
-        ours = [p.ours[(m, col)].ours if (m, col) in p.ours and p.ours[(m, col)].ours is not None else np.nan
-                for m, _ in p.rows]
+        ours = [_ours(p.ours.get((m, col))) for m, _ in p.rows]
         paper = [p.paper[(m, col)].paper if (m, col) in p.paper else np.nan for m, _ in p.rows]
         ax.bar(pos, ours, width, color=colors(i % 10), label=col)
         ax.plot(pos, paper, "_", color="k", ms=max(4.0, 60 * width), mew=2)
@@ -282,7 +288,7 @@ def stage_figure(stage: str, rows: list[PaperRow], runs: list[tuple[Job, StageRu
     fig, axes = plt.subplots(nrows, cols, figsize=(3.6 * cols, 2.8 * nrows), squeeze=False)
     names = [labels[j.num] for j, _ in runs]
     x = np.arange(len(runs))
-    for ax, metric in zip(axes.flat, metrics):
+    for ax, metric in zip(axes.flat, metrics, strict=False):
         ours = [float(v) if is_number(v := lookup(st.metrics, metric)) else np.nan for _, st in runs]
         paper = [r.paper if (r := _paper_for(rows, metric, st.metrics or {})) is not None else np.nan
                  for _, st in runs]
@@ -304,7 +310,7 @@ def stage_figure(stage: str, rows: list[PaperRow], runs: list[tuple[Job, StageRu
 # --- the document -----------------------------------------------------------------------------------
 def jobs_table(sweep: Sweep, swept: list[str]) -> Table:
     slurm = any(j.slurm for j in sweep.jobs)
-    rows = []
+    rows: list[list[Cell]] = []
     for job in sweep.jobs:
         values = overrides(job.run)
         recs = [st.record for st in job.run.stages]

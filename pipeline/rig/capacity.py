@@ -115,6 +115,7 @@ def capacity_margin(J: np.ndarray, center: np.ndarray, tension_min: np.ndarray |
     sub = subsets(m)
     for s in _blocks(N, m, chunk):
         b = facet_block(J[s])
+        assert b.normal is not None   # facet_block(normals=True)
         if closed is not None:
             closed[s] = _closed(b)
         d_minus, d_plus = shifted_offsets(b, lo, hi)

@@ -114,10 +114,11 @@ def parse_bodies(path: Path) -> tuple[str, float, np.ndarray, np.ndarray, np.nda
     inertia = _one(phys, "inertia", path, "physical")
     e = {k: float(_numbers(_one(inertia, k, path, "inertia").text, 1, path, f"<inertia><{k}>")[0])
          for k in ("Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz")}
-    I = np.array([[e["Ixx"], e["Ixy"], e["Ixz"]], [e["Ixy"], e["Iyy"], e["Iyz"]], [e["Ixz"], e["Iyz"], e["Izz"]]])
+    tensor = np.array([[e["Ixx"], e["Ixy"], e["Ixz"]], [e["Ixy"], e["Iyy"], e["Iyz"]],
+                       [e["Ixz"], e["Iyz"], e["Izz"]]])
     ref = inertia.get("ref")
     if ref == "joint":
-        I = I - mass * (c @ c * np.eye(3) - np.outer(c, c))
+        tensor = tensor - mass * (c @ c * np.eye(3) - np.outer(c, c))
     elif ref != "com":
         raise RigError(f"rig.file: {path}: <inertia ref={ref!r}> must be \"com\" or \"joint\"; set it")
     parent = _one(link, "parent", path, "link_rigid")
@@ -125,7 +126,7 @@ def parse_bodies(path: Path) -> tuple[str, float, np.ndarray, np.ndarray, np.nda
     if num != "0":
         raise RigError(f"rig.file: {path}: <parent><num> is {num!r}; the single link must hang from the base (0)")
     r_parent = _numbers(_one(parent, "location", path, "parent").text, 3, path, "<parent><location>")
-    return link.get("name") or path.stem, mass, c, I, q0, r_parent
+    return link.get("name") or path.stem, mass, c, tensor, q0, r_parent
 
 
 def parse_cables(path: Path, cable_set: str | None) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
@@ -176,10 +177,10 @@ def load_caspr(cables_file: str | Path, cable_set: str | None = None) -> CasprMo
     """Read a CASPR model (``cable_set`` None: the file's ``default_cable_set``)."""
     cables_file = Path(cables_file)
     anchors, points, lo, hi, refs = parse_cables(cables_file, cable_set)
-    name, mass, c, I, q0, r_parent = parse_bodies(bodies_path(cables_file))
+    name, mass, c, inertia, q0, r_parent = parse_bodies(bodies_path(cables_file))
     b = points + np.where(np.array(refs)[:, None] == "com", c, 0.0)
     return CasprModel(name=name, anchors=anchors, attachments=b, force_min=lo, force_max=hi, mass=mass, com=c,
-                      inertia=I, q_initial=q0, r_parent=r_parent, body=name)
+                      inertia=inertia, q_initial=q0, r_parent=r_parent, body=name)
 
 
 def resolve(file: str | Path) -> Path:

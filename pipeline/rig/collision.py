@@ -49,7 +49,8 @@ def frame_members(bounds: np.ndarray, section: float) -> Obstacle:
     lo, hi = member_boxes(bounds, section)
     mesh = trimesh.util.concatenate([
         trimesh.creation.box(extents=b - a, transform=trimesh.transformations.translation_matrix((a + b) / 2))
-        for a, b in zip(lo, hi)])
+        for a, b in zip(lo, hi, strict=True)])
+    assert isinstance(mesh, trimesh.Trimesh)
     return Obstacle("frame", np.asarray(mesh.vertices), np.asarray(mesh.faces), on_platform=False)
 
 
@@ -71,7 +72,7 @@ def _bvh(ob: Obstacle) -> fcl.BVHModel:
     return _bvh_of(ob.vertices, ob.faces)
 
 
-def _bvh_of(vertices: np.ndarray, faces: np.ndarray) -> fcl.BVHModel:
+def _bvh_of(vertices: np.ndarray, faces: np.ndarray | list[tuple[int, int, int]]) -> fcl.BVHModel:
     model = fcl.BVHModel()
     model.beginModel(len(vertices), len(faces))
     model.addSubModel(vertices, _faces(faces) if isinstance(faces, np.ndarray) else faces)
@@ -131,6 +132,7 @@ def _box_overlap(lo: np.ndarray, hi: np.ndarray, tri_lo: np.ndarray, tri_hi: np.
             a, b = lo[s:s + step, :, axis, None], hi[s:s + step, :, axis, None]     # (n,k,1)
             this = (a <= tri_hi[:, axis]) & (tri_lo[:, axis] <= b)                   # (n,k,T)
             meet = this if meet is None else np.logical_and(meet, this, out=meet)
+        assert meet is not None
         out[s:s + step] = meet.reshape(len(meet), -1).any(axis=1)
     return out
 
@@ -185,19 +187,20 @@ class CollisionScene:
         p = np.asarray(p, dtype=float).reshape(-1, 3)
         R = np.broadcast_to(np.asarray(R, dtype=float), (len(p), 3, 3))
         start = p[:, None, :] + np.einsum("nij,kj->nki", R, rig.attachments)
-        l = rig.pulleys[None] - start
-        length = np.linalg.norm(l, axis=-1)
-        u = l / length[..., None]
-        q, mid = z_to(u), start + 0.5 * l
+        ell = rig.pulleys[None] - start
+        length = np.linalg.norm(ell, axis=-1)
+        u = ell / length[..., None]
+        q, mid = z_to(u), start + 0.5 * ell
         # trimmed centrelines: a BVH is a surface, so a centreline wholly inside the box (its pulley inside
         # the platform) has no surface contact; containment of its first point is tested directly
-        verts, faces = ribbons(start + TRIM_M * u, rig.pulleys[None] - TRIM_M * u)
-        faces = _faces(faces)
+        verts, quads = ribbons(start + TRIM_M * u, rig.pulleys[None] - TRIM_M * u)
+        faces = _faces(quads)
         first = np.einsum("nji,nkj->nki", R, start + TRIM_M * u - p[:, None, :])
         inside = (np.all(np.abs(first) <= self._half, axis=-1).any(axis=1) if self._half is not None
                   else np.zeros(len(p), dtype=bool))
         if "cable_platform" in which:   # broadphase: every ribbon's body-frame box farther than GAP_M from the platform
             body = np.einsum("nji,nkj->nki", R, verts - p[:, None, :]).reshape(len(p), rig.m, 3, 3)
+            assert self._half is not None   # the cable_platform check needs the platform box
             reach = self._half + GAP_M + BROAD_M
             clear = np.all(np.any((body.min(axis=2) > reach) | (body.max(axis=2) < -reach), axis=-1), axis=-1)
         out = {k: np.zeros(len(p), dtype=bool) for k in which}
@@ -226,14 +229,14 @@ class CollisionScene:
                 out["cable_cable"][n] = any(self._touch(caps[a], caps[b]) for a, b in self._pairs[overlap[n]].tolist())
             if "cable_platform" not in which and "obstacle" not in which:
                 continue
-            lines = _Lazy(lambda: fcl.CollisionObject(_bvh_of(verts[n], faces), fcl.Transform()))
-            box = _Lazy(lambda: fcl.CollisionObject(self._box, fcl.Transform(R[n], p[n])))
+            lines = _Lazy(lambda n=n: fcl.CollisionObject(_bvh_of(verts[n], faces), fcl.Transform()))
+            box = _Lazy(lambda n=n: fcl.CollisionObject(self._box, fcl.Transform(R[n], p[n])))
             if "cable_platform" in which:
                 out["cable_platform"][n] = inside[n] or (not clear[n] and self._near(box(), lines()))
             if "obstacle" in which:
                 carried = [fcl.CollisionObject(m, fcl.Transform(R[n], p[n])) for m in self._carried]
                 hit = False
-                for w, (near_box, near_lines) in zip(self._world, candidates):
+                for w, (near_box, near_lines) in zip(self._world, candidates, strict=True):
                     hit = ((self._half is not None and near_box[n] and self._touch(w, box()))
                            or (near_lines[n] and self._touch(w, lines())) or any(self._touch(w, c) for c in carried))
                     if hit:

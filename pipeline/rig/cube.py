@@ -65,7 +65,7 @@ def cube_rig(name: str, frame_size: float, width: float, height: float, attach_o
                 bounds=[[-L / 2, L / 2], [-L / 2, L / 2], [0.0, L]], floor_z=0.0,
                 platform_box=np.array([width, width, height]) / 2.0,
                 groups={"upper": (0, 1, 2, 3), "lower": (4, 5, 6, 7)},
-                params=dict(zip(PARAMS, (L, float(width), float(height), float(attach_offset)))),
+                params=dict(zip(PARAMS, (L, float(width), float(height), float(attach_offset)), strict=True)),
                 geometry_key="platform")
 
 
@@ -96,7 +96,7 @@ def parts_of(platform: Mapping[str, Any], width: float, height: float, attach_of
 
 def variant(rig: Rig, **scale: float) -> Rig:
     """A design of the family derived from ``rig`` with some of PARAMS scaled, e.g. ``variant(d0, width=0.5)``."""
-    values = {k: rig.params[k] * scale.get(k, 1.0) for k in PARAMS}
-    return cube_rig(rig.name, **values, mass=rig.mass, cable_diameter=rig.cable_diameter,
+    size, width, height, offset = (float(rig.params[k]) * scale.get(k, 1.0) for k in PARAMS)
+    return cube_rig(rig.name, size, width, height, offset, mass=rig.mass, cable_diameter=rig.cable_diameter,
                     youngs_modulus=rig.youngs_modulus, tension_min=rig.tension_min, tension_max=rig.tension_max,
                     gravity=rig.gravity)

@@ -210,8 +210,10 @@ def facets(J: np.ndarray, tension_min: np.ndarray | float, tension_max: np.ndarr
     J = np.asarray(J, dtype=float)
     J = J[None] if J.ndim == 2 else J
     m = J.shape[2]
-    lo, hi = np.broadcast_to(np.asarray(tension_min, float), (m,)), np.broadcast_to(np.asarray(tension_max, float), (m,))
+    lo = np.broadcast_to(np.asarray(tension_min, float), (m,))
+    hi = np.broadcast_to(np.asarray(tension_max, float), (m,))
     b = facet_block(J)
+    assert b.normal is not None and b.norm is not None   # facet_block(normals=True)
     d_minus, d_plus = shifted_offsets(b, lo, hi)
     with np.errstate(invalid="ignore", divide="ignore"):
         scale = np.where(b.valid, 1.0 / b.norm, np.nan)

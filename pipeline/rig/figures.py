@@ -41,7 +41,7 @@ def case_figure(rig: Rig, positions: np.ndarray, m: CaseMap, k: int, design: str
         sub = fig.add_subplot(1, 3, j)
         half = step / 2.0
         sub.imshow(img, origin="lower", cmap=COLOURS, vmin=0, vmax=6, interpolation="nearest",
-                   extent=[xs[0] - half, xs[-1] + half, ys[0] - half, ys[-1] + half])
+                   extent=(xs[0] - half, xs[-1] + half, ys[0] - half, ys[-1] + half))
         sub.set(xlabel=f"{'xyz'[a]} (m)", ylabel=f"{'xyz'[b]} (m)", title=f"slice {label} = {level:.3f} m")
     handles = [plt.Rectangle((0, 0), 1, 1, color=COLOURS(i)) for i in range(7)]
     fig.legend(handles, LABELS, loc="lower center", ncol=7, fontsize=8)
@@ -56,7 +56,7 @@ def table_3_2_figure(cases: dict[str, Any], paper: list[float] | None, design: s
     ax.bar(idx - 0.2, ours, 0.4, label=f"this pipeline ({grid_step_m * 100:g} cm grid)")
     if paper is not None:
         ax.bar(idx + 0.2, paper, 0.4, label="seed Table 3.2")
-        for i, (o, p) in enumerate(zip(ours, paper), 1):
+        for i, (o, p) in enumerate(zip(ours, paper, strict=True), 1):
             ax.annotate(f"{o - p:+.1f}", (i, max(o, p) + 0.8), ha="center", fontsize=8)
     ax.plot(idx, [c["static_pct"] for c in cases.values()], "k.--", label="static only (τ ≥ 0)")
     ax.set(xlabel="case (Table 3.1)", ylabel="feasible workspace volume (%)", xticks=idx,
@@ -73,7 +73,7 @@ def slices_figure(positions: np.ndarray, m: CaseMap, design: str, conditions: li
     if len(levels) > max_slices:
         levels = levels[np.linspace(0, len(levels) - 1, max_slices).round().astype(int)]
     fig, axes = plt.subplots(1, len(levels), figsize=(4.2 * len(levels), 3.8), squeeze=False)
-    for ax, level in zip(axes[0], levels):
+    for ax, level in zip(axes[0], levels, strict=True):
         sel = positions[:, 2] == level
         xs, ys = np.unique(positions[sel, 0]), np.unique(positions[sel, 1])
         img = m.verdicts["feasible"][sel].reshape(len(xs), len(ys)).T

@@ -80,7 +80,7 @@ def make(name: str, pulleys: Any, attachments: Any, tension_min: Any, tension_ma
          home: Any = None, home_rpy: Any = (0.0, 0.0, 0.0), bounds: Any = None, floor_z: float | None = None,
          platform_box: Any = None, groups: Mapping[str, Sequence[int]] | None = None,
          params: Mapping[str, float | str] | None = None, key: str = "rig",
-         limit_keys: tuple[str, str] = ("cables.tension_min", "cables.tension_max"),
+         limit_keys: tuple[str, ...] = ("cables.tension_min", "cables.tension_max"),
          geometry_key: str = "cables") -> Rig:
     """Build and check a :class:`Rig`. Scalar tension limits apply to every cable. ``bounds`` default: the
     anchors' bounding box; ``home`` default: its centre. Raises :class:`RigError` naming the config key under
@@ -116,10 +116,12 @@ def make(name: str, pulleys: Any, attachments: Any, tension_min: Any, tension_ma
     if box.shape != (3, 2) or np.any(box[:, 0] >= box[:, 1]):
         raise RigError(f"{key}.frame.bounds: must be [[x0, x1], [y0, y1], [z0, z1]] with x0 < x1 etc., got "
                        f"{box.tolist()}")
-    I = np.asarray(inertia, dtype=float)
-    if I.shape != (3, 3) or not np.allclose(I, I.T) or np.any(np.linalg.eigvalsh(0.5 * (I + I.T)) <= 0):
-        raise RigError(f"{key}.platform.inertia: must be a symmetric positive-definite 3x3 tensor, got {I.tolist()}")
-    ev = np.linalg.eigvalsh(I)
+    tensor = np.asarray(inertia, dtype=float)
+    if (tensor.shape != (3, 3) or not np.allclose(tensor, tensor.T)
+            or np.any(np.linalg.eigvalsh(0.5 * (tensor + tensor.T)) <= 0)):
+        raise RigError(f"{key}.platform.inertia: must be a symmetric positive-definite 3x3 tensor, "
+                       f"got {tensor.tolist()}")
+    ev = np.linalg.eigvalsh(tensor)
     if ev[0] + ev[1] < ev[2] * (1 - 1e-9):
         raise RigError(f"{key}.platform.inertia: principal moments {ev.tolist()} violate the triangle inequality "
                        "I1 + I2 >= I3; no real mass distribution has them")
@@ -131,8 +133,8 @@ def make(name: str, pulleys: Any, attachments: Any, tension_min: Any, tension_ma
         raise RigError(f"{key}.cables.attachments: platform point {i} {b[i].tolist()} lies outside the platform hull "
                        f"(half extents {half.tolist()}); move it onto the hull or enlarge the hull")
     masks = {}
-    for g, idx in (groups or {}).items():
-        idx = np.asarray(list(idx), dtype=int)
+    for g, cables in (groups or {}).items():
+        idx = np.asarray(list(cables), dtype=int)
         if idx.size == 0 or np.any((idx < 0) | (idx >= m)):
             raise RigError(f"{key}.cables.groups.{g}: cable indices must be in [0, {m - 1}], got {idx.tolist()}")
         mask = np.zeros(m, dtype=bool)
@@ -141,7 +143,7 @@ def make(name: str, pulleys: Any, attachments: Any, tension_min: Any, tension_ma
         masks[g] = mask
     centre = box.mean(axis=1)
     rig = Rig(name=str(name), pulleys=_frozen(a), attachments=_frozen(b), tension_min=_frozen(lo),
-              tension_max=_frozen(hi), mass=float(mass), com=_frozen(com, (3,)), inertia=_frozen(I),
+              tension_max=_frozen(hi), mass=float(mass), com=_frozen(com, (3,)), inertia=_frozen(tensor),
               home=_frozen(centre if home is None else home, (3,)), home_rpy=_frozen(home_rpy, (3,)),
               bounds=_frozen(box), cable_diameter=float(cable_diameter), youngs_modulus=float(youngs_modulus),
               gravity=float(gravity),
@@ -186,7 +188,8 @@ def explicit_rig(cfg: Mapping[str, Any], key: str = "rig") -> Rig:
                 limit_keys=limit_keys(cfg),
                 mass=mass, inertia=inertia, com=com,
                 cable_diameter=cfg["cable"]["diameter"], youngs_modulus=cfg["cable"]["youngs_modulus_pa"],
-                gravity=cfg["gravity"], home=home.get("position"), home_rpy=np.deg2rad(home.get("rpy_deg") or (0.0, 0.0, 0.0)),
+                gravity=cfg["gravity"], home=home.get("position"),
+                home_rpy=np.deg2rad(home.get("rpy_deg") or (0.0, 0.0, 0.0)),
                 bounds=frame.get("bounds"), floor_z=frame.get("floor_z"),
                 platform_box=None if box is None else np.asarray(box, dtype=float) / 2.0,
                 groups=cables.get("groups"), key=key)

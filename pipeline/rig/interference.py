@@ -26,6 +26,7 @@ import numpy as np
 
 from pipeline.rig.geometry import Rig
 
+
 def pairs(m: int) -> np.ndarray:
     """The m(m-1)/2 cable pairs (i, j), i < j; (P,2)."""
     return np.array(list(itertools.combinations(range(m), 2)), dtype=np.intp).reshape(-1, 2)
@@ -145,12 +146,13 @@ def cable_cable(rig: Rig, start: np.ndarray, u: np.ndarray) -> tuple[np.ndarray,
             apart |= box_lo[a, j, at] - box_hi[a, i, at] > reach
         n = np.nonzero(hit & ~apart)[0] if every else n[~apart]
         seg_hit[n[segment_distance(start[n, i], pulleys[i], start[n, j], pulleys[j]) <= d]] = True
-    return seg_hit, line_hit.any(axis=0)
+    return seg_hit, np.asarray(line_hit.any(axis=0))
 
 
 def face_signs(rig: Rig) -> np.ndarray:
     """(m,3) outward normal sign of the platform-box faces containing each attachment (0: face not active)."""
     half = rig.platform_box
+    assert half is not None, "face_signs needs the platform box"
     b = rig.attachments
     on = np.isclose(np.abs(b), half, rtol=0.0, atol=1e-9 * np.ptp(rig.bounds, axis=1).max())
     if not np.all(on.any(axis=1)):
@@ -194,7 +196,7 @@ def member_boxes(bounds: np.ndarray, section: float) -> tuple[np.ndarray, np.nda
         for su in (-1, 1):
             for sv in (-1, 1):
                 centre = mid.copy()
-                for k, sign in zip(others, (su, sv)):
+                for k, sign in zip(others, (su, sv), strict=True):
                     centre[k] += sign * (half_box[k] + s / 2)
                 half = np.full(3, s / 2)
                 half[axis] = half_box[axis] + s
@@ -246,14 +248,14 @@ def frame_contact(rig: Rig, section: float, p: np.ndarray, R: np.ndarray) -> np.
     p (N,3), R (N,3,3) or one (1,3,3) shared by all poses."""
     lo, hi = member_boxes(rig.bounds, section)
     start = p[:, None, :] + np.einsum("nij,kj->nki", R, rig.attachments)
-    l = rig.pulleys[None] - start
-    u = l / np.linalg.norm(l, axis=-1, keepdims=True)
+    ell = rig.pulleys[None] - start
+    u = ell / np.linalg.norm(ell, axis=-1, keepdims=True)
     p0, p1 = start + TRIM_M * u, rig.pulleys[None] - TRIM_M * u
     # a thread with both ends inside the box shrunk by GAP_M stays there (convexity): only test the others
     test = ~(in_box(p0, rig.bounds, GAP_M) & in_box(p1, rig.bounds, GAP_M))
     threads = np.zeros(p0.shape[:2], dtype=bool)
     threads[test] = segment_box_contact(p0[test], p1[test], lo - TOUCH_M, hi + TOUCH_M)
-    hit = threads.any(axis=-1)
+    hit = np.asarray(threads.any(axis=-1))
     if rig.platform_box is not None:
         hit |= box_box_contact(p, R, rig.platform_box, lo, hi)
     return hit

@@ -51,8 +51,8 @@ def structure_matrix(rig: Rig, p: np.ndarray, R: np.ndarray) -> np.ndarray:
     The wrench f is about the body origin, world axes. :func:`structure_matrix_sx` is the symbolic twin.
     """
     rb = attachments_world(rig, R)
-    l = rig.pulleys[None] - rb - _batch(p, 1)[:, None, :]
-    u = l / np.linalg.norm(l, axis=-1, keepdims=True)
+    ell = rig.pulleys[None] - rb - _batch(p, 1)[:, None, :]
+    u = ell / np.linalg.norm(ell, axis=-1, keepdims=True)
     return np.concatenate([u, np.cross(rb, u)], axis=-1).transpose(0, 2, 1)
 
 
@@ -68,9 +68,9 @@ def structure_matrix_sx(rig: Rig, p: Any, R: Any) -> Any:
     """J (6×m) of :func:`structure_matrix` for symbolic CasADi p (3) and R (3×3)."""
     import casadi as ca
 
-    l, rb = cable_vectors_sx(rig, p, R)
-    u = l / ca.repmat(ca.sqrt(ca.sum1(l * l)), 3, 1)
-    return ca.vertcat(u, ca.horzcat(*[ca.cross(rb[:, i], u[:, i]) for i in range(l.shape[1])]))
+    ell, rb = cable_vectors_sx(rig, p, R)
+    u = ell / ca.repmat(ca.sqrt(ca.sum1(ell * ell)), 3, 1)
+    return ca.vertcat(u, ca.horzcat(*[ca.cross(rb[:, i], u[:, i]) for i in range(ell.shape[1])]))
 
 
 class _FKSolver:
@@ -91,8 +91,8 @@ class _FKSolver:
         L = ca.SX.sym("L", pulleys.shape[0])
         R = rotation_sx(x[3:])
         rb = R @ ca.DM(attachments.T)
-        l = ca.DM(pulleys.T) - rb - ca.repmat(x[:3], 1, pulleys.shape[0])
-        res = ca.sqrt(ca.sum1(l * l)).T - L
+        ell = ca.DM(pulleys.T) - rb - ca.repmat(x[:3], 1, pulleys.shape[0])
+        res = ca.sqrt(ca.sum1(ell * ell)).T - L
         self.residual_jacobian = ca.Function("fk_residual", [x, L], [res, ca.jacobian(res, x)])
 
     def solve(self, lengths: np.ndarray, x0: np.ndarray, max_iter: int = 100) -> tuple[np.ndarray, float]:
@@ -135,7 +135,8 @@ def forward_kinematics(rig: Rig, lengths: np.ndarray, guess_p: np.ndarray | None
 
     Starts from (guess_p, guess_rpy), default the home pose; for noisy lengths the least-squares pose is
     returned. Raises ValueError if the iteration does not reach |J_r^T r| <= grad_tol, ends outside the
-    frame's bounding box (the seed's 0 <= p <= d, :attr:`Rig.bounds`), or leaves a cable-length mismatch above max_residual (m).
+    frame's bounding box (the seed's 0 <= p <= d, :attr:`Rig.bounds`), or leaves a cable-length mismatch above
+    max_residual (m).
     """
     lengths = np.asarray(lengths, dtype=float).reshape(rig.m)
     if not np.all(np.isfinite(lengths)) or np.any(lengths <= 0):

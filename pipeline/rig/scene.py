@@ -24,7 +24,7 @@ def _vec3(v: np.ndarray) -> dict[str, float]:
 
 
 def _pose(p: np.ndarray, R: np.ndarray) -> dict[str, Any]:
-    return {"position": _vec3(p), "orientation": dict(zip("xyzw", map(float, quaternion_xyzw(R))))}
+    return {"position": _vec3(p), "orientation": dict(zip("xyzw", map(float, quaternion_xyzw(R)), strict=True))}
 
 
 def frame_segments(bounds: np.ndarray) -> np.ndarray:

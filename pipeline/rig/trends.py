@@ -11,6 +11,7 @@ Statements checked, each per rotation case of Table 3.1 as a strict order X1 -> 
 from __future__ import annotations
 
 from collections.abc import Mapping
+from typing import Any
 
 from pipeline.rig import cube
 from pipeline.rig.geometry import Rig
@@ -28,7 +29,7 @@ def variant(rig: Rig, name: str) -> Rig:
 
 
 def _order(values: list[float]) -> bool:
-    return all(a > b for a, b in zip(values, values[1:]))
+    return all(a > b for a, b in zip(values, values[1:], strict=False))
 
 
 def check_trends(table: Mapping[str, list[float]], cases_rpy_deg: list[list[float]],
@@ -50,6 +51,7 @@ def check_trends(table: Mapping[str, list[float]], cases_rpy_deg: list[list[floa
             rules.append(("height: taller -> larger, without roll", ("h2", "d0", "h1")))
         for name, order in rules:
             values = [float(table[d][k]) for d in order]
+            record: dict[str, Any]
             record = {"trend": name, "case": k + 1, "order": list(order), "values": values, "holds": _order(values)}
             if paper:
                 record["paper_values"] = [paper[d][k] for d in order]

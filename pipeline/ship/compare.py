@@ -29,7 +29,8 @@ def per_dof(model: ShipModel, preset: dict[str, Any], omega: np.ndarray) -> dict
     for j, dof in enumerate(DOFS):
         unit = 1.0 if dof in TRANSLATIONS else float(np.rad2deg(1.0))
         ib, ic = int(np.argmax(np.abs(h_bem[:, j]))), int(np.argmax(np.abs(h_box[:, j])))
-        out[dof] = {"bem_peak": float(np.abs(h_bem[ib, j]) * unit), "closed_form_peak": float(np.abs(h_box[ic, j]) * unit),
+        out[dof] = {"bem_peak": float(np.abs(h_bem[ib, j]) * unit),
+                    "closed_form_peak": float(np.abs(h_box[ic, j]) * unit),
                     "bem_peak_omega": float(omega[ib]), "closed_form_peak_omega": float(omega[ic]),
                     "bem_std": float(s_bem[j] * unit), "closed_form_std": float(s_box[j] * unit)}
     return out

@@ -17,7 +17,6 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Optional
 
 import numpy as np
 
@@ -76,7 +75,7 @@ def deck_motion(t: np.ndarray, comp: Components, r: np.ndarray) -> tuple[np.ndar
 
 
 def spectral_std(response: Callable[[np.ndarray, np.ndarray], np.ndarray], spectrum: WaveSpectrum, heading: float,
-                 speed: float, spreading_s: Optional[float], n_omega: int = 400,
+                 speed: float, spreading_s: float | None, n_omega: int = 400,
                  n_theta: int = 73) -> tuple[np.ndarray, np.ndarray]:
     """σ of the six responses and of their rates (6,), (6,) by quadrature of |H|² S D over the spectrum's band
     (trapezoid on a log-spaced ω grid; Gauss–Legendre-free midpoint in θ for short-crested seas)."""
@@ -105,6 +104,6 @@ def significant(std: np.ndarray, std_rate: np.ndarray) -> dict[str, float]:
             "vertical_velocity_m_s": float(2.0 * std_rate[2])}
 
 
-def operable(ssa: dict[str, float], limits: dict[str, Optional[float]]) -> bool:
+def operable(ssa: dict[str, float], limits: dict[str, float | None]) -> bool:
     """Every SSA with a (non-null) limit within it."""
     return all(ssa[k] <= v for k, v in limits.items() if v is not None)

@@ -42,7 +42,7 @@ def periods_figure(bem: dict[str, float], closed: dict[str, float | None]) -> Fi
     x = np.arange(len(names))
     ax.bar(x - 0.2, [bem[n] for n in names], 0.4, label="BEM: 2π √((M + A(ω))/C)")
     ax.bar(x + 0.2, [closed[n] or 0.0 for n in names], 0.4, label="closed form (assumed in perry_ss6.yaml)")
-    for xi, n in zip(x, names):
+    for xi, n in zip(x, names, strict=True):
         ax.text(xi - 0.2, bem[n], f"{bem[n]:.1f}", ha="center", va="bottom")
     ax.set_xticks(x, names)
     ax.set_ylabel("natural period (s)")
@@ -72,7 +72,10 @@ def operability_figure(heading_deg: np.ndarray, speed_kn: np.ndarray, ssa_roll: 
     significant single amplitudes of roll and pitch as contours. Arrays are (n_heading, n_speed)."""
     fig, axes = plt.subplots(1, 2, subplot_kw={"projection": "polar"}, figsize=(11, 5))
     th = np.deg2rad(np.append(heading_deg, heading_deg[0] + 360.0))
-    wrap = lambda a: np.vstack([a, a[:1]])
+
+    def wrap(a: np.ndarray) -> np.ndarray:
+        return np.vstack([a, a[:1]])
+
     for ax, ssa, name in ((axes[0], ssa_roll, "roll"), (axes[1], ssa_pitch, "pitch")):
         cs = ax.contourf(th, speed_kn, wrap(ssa).T, levels=12, cmap="viridis")
         fig.colorbar(cs, ax=ax, shrink=0.7, label=f"{name} SSA (°)")

@@ -48,14 +48,15 @@ class HullForm:
         """A_WP = C_WP L B (m²); above the waterline the form is wall-sided."""
         return self.q / (self.q + 1.0) * self.length * self.beam
 
-    def half_breadth(self, x: np.ndarray, z: np.ndarray) -> np.ndarray:
+    def half_breadth(self, x: np.ndarray, z: np.ndarray | float) -> np.ndarray:
         """y(x, z) ≥ 0 of the hull surface; z above 0 is wall-sided."""
         xi = np.clip(np.abs(2.0 * np.asarray(x, dtype=float) / self.length), 0.0, 1.0)
         zeta = np.clip(-np.asarray(z, dtype=float) / self.draft, 0.0, 1.0)
         return 0.5 * self.beam * (1.0 - xi**self.q) * (1.0 - zeta**self.p)
 
 
-def form(length: float, beam: float, draft: float, depth: float, cb: float, cm: float, key: str = "ship.hull") -> HullForm:
+def form(length: float, beam: float, draft: float, depth: float, cb: float, cm: float,
+         key: str = "ship.hull") -> HullForm:
     """The form of block coefficient ``cb`` and midship coefficient ``cm``; ConfigError if none exists
     (C_P = C_B/C_M must lie in (0, 1): a fuller C_B than C_M cannot be drawn with these sections)."""
     if not 0.0 < cm < 1.0:

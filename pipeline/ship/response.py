@@ -40,6 +40,7 @@ import pandas as pd
 from pipeline.motion.names import DOFS
 from pipeline.motion.rao import GRAVITY, encounter_frequency
 
+
 @dataclass(frozen=True)
 class Coefficients:
     """A (nω, 6, 6) kg / kg m / kg m², B (nω, 6, 6), F (nω, nμ, 6) N/m or N m/m in the exp(+iωt) convention,
@@ -68,7 +69,10 @@ class ShipModel:
     def radiation(self, omega_abs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """A, B (n, 6, 6) at |ω_e|, linear in ω, held outside the grid."""
         w = self.coeffs.omega
-        flat = lambda m: np.stack([np.interp(omega_abs, w, m[:, i, j]) for i in range(6) for j in range(6)], -1)
+
+        def flat(m: np.ndarray) -> np.ndarray:
+            return np.stack([np.interp(omega_abs, w, m[:, i, j]) for i in range(6) for j in range(6)], -1)
+
         return flat(self.coeffs.added_mass).reshape(-1, 6, 6), flat(self.coeffs.damping).reshape(-1, 6, 6)
 
     def excitation(self, omega: np.ndarray, heading: np.ndarray) -> np.ndarray:
@@ -124,7 +128,8 @@ def viscous_roll(coeffs: Coefficients, mass: np.ndarray, restoring: np.ndarray, 
     return out
 
 
-def station_keeping(coeffs: Coefficients, mass: np.ndarray, period: float, zeta: float) -> tuple[np.ndarray, np.ndarray]:
+def station_keeping(coeffs: Coefficients, mass: np.ndarray, period: float,
+                    zeta: float) -> tuple[np.ndarray, np.ndarray]:
     """Soft restoring and damping (6, 6) in surge, sway and yaw for the speed control and autopilot (module
     docstring): natural period ``period`` (s), damping ratio ``zeta``."""
     c, b = np.zeros((6, 6)), np.zeros((6, 6))

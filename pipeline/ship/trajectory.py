@@ -26,7 +26,8 @@ KNOT = 1852.0 / 3600.0   # m/s
 
 def _sea(params: dict[str, Any]) -> tuple[WaveSpectrum, float, float, Any]:
     s = params["ship"]["sea"]
-    return (WaveSpectrum(s["spectrum"], s["hs_m"], s["modal_period_s"], s["gamma"]), float(np.deg2rad(s["heading_deg"])),
+    return (WaveSpectrum(s["spectrum"], s["hs_m"], s["modal_period_s"], s["gamma"]),
+            float(np.deg2rad(s["heading_deg"])),
             float(params["ship"]["vessel"]["speed_mps"]), s["spreading_s"])
 
 
@@ -55,7 +56,7 @@ def generate(params: dict[str, Any], model: ShipModel, r: np.ndarray) -> Generat
     info = {"hs_recovered_m": comp.hs, "hs_m": float(s["sea"]["hs_m"]),
             "omega_band": [float(comp.omega.min()), float(comp.omega.max())],
             "negative_encounter_components": int(np.sum(comp.omega_e < 0)),
-            "gain": dict(zip(DOFS, [1.0] * 6)), "deck_point_from_cog_m": [float(v) for v in r]}
+            "gain": dict(zip(DOFS, [1.0] * 6, strict=True)), "deck_point_from_cog_m": [float(v) for v in r]}
     gen = Generated(Trajectory(t, pose, vel, acc, params["name"]), comp, info)
     return gen if params["scale"] == 1.0 else gen.scaled(float(params["scale"]))
 
@@ -71,7 +72,7 @@ def rms_check(params: dict[str, Any], model: ShipModel, r: np.ndarray, record_s:
                                  speed, spreading)
     err = np.abs(rms / sigma - 1.0)
     return {"spectral_vs_time_rms_rel_err_max": float(err.max()),
-            "spectral_vs_time_rms_rel_err": dict(zip(DOFS, err.tolist())), "rms_record_s": float(record_s)}
+            "spectral_vs_time_rms_rel_err": dict(zip(DOFS, err.tolist(), strict=True)), "rms_record_s": float(record_s)}
 
 
 def deck_statistics(params: dict[str, Any], ship: dict[str, Any], model: ShipModel,

@@ -77,7 +77,7 @@ def detect_contours(img: np.ndarray, downscale: int, min_area_px: float = 20.0, 
 
 def detect_blobs(img: np.ndarray, min_area_px: float = 20.0) -> Detection:
     """``cv2.SimpleBlobDetector`` for bright blobs on the full image."""
-    p = cv2.SimpleBlobDetector_Params()
+    p = cv2.SimpleBlobDetector.Params()
     p.filterByColor, p.blobColor = True, 255
     p.filterByArea, p.minArea, p.maxArea = True, float(min_area_px), float(img.size)
     p.filterByCircularity = p.filterByInertia = p.filterByConvexity = False
@@ -85,7 +85,7 @@ def detect_blobs(img: np.ndarray, min_area_px: float = 20.0) -> Detection:
     p.minThreshold, p.maxThreshold = float(bg + 0.2 * (fg - bg)), float(bg + 0.8 * (fg - bg))
     p.thresholdStep = max((p.maxThreshold - p.minThreshold) / 4.0, 1.0)
     p.minRepeatability = 2
-    kps = cv2.SimpleBlobDetector_create(p).detect(img)
+    kps = cv2.SimpleBlobDetector.create(p).detect(img)
     cents = np.array([k.pt for k in kps], float).reshape(-1, 2)
     areas = np.array([np.pi * (0.5 * k.size) ** 2 for k in kps], float)
     return Detection(cents, areas)

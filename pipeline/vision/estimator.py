@@ -8,17 +8,17 @@ and roll/pitch/yaw. The translation (§8.2): the camera's horizontal offset from
 """
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 
+from pipeline.rig.rotation import tilt
 from pipeline.vision.camera import Camera, rays
 from pipeline.vision.deck import BOW, N_RING
 from pipeline.vision.ellipse import Ellipse, corrected_points, fit_ellipse
 from pipeline.vision.euler313 import angles_313, beta_sign, matrix_313, quaternion_313, rpy_from_quaternion
 from pipeline.vision.invalid import InvalidFrame
-from pipeline.rig.rotation import tilt
 
 Fitter = Callable[[np.ndarray], Ellipse]
 

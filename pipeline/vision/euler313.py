@@ -18,8 +18,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from pipeline.vision.ellipse import Ellipse
 from pipeline.rig.rotation import elementary
+from pipeline.vision.ellipse import Ellipse
 
 SMALL_BETA = np.radians(2.0)
 """Below this tilt the seed's arccos(b/r) is ill-conditioned (d beta = d(b/r) / sin beta, and for exact data

@@ -56,10 +56,10 @@ def angles_figure(t: np.ndarray, true_rpy: np.ndarray, est: dict[str, np.ndarray
     """Estimated (solid) vs true (dashed) roll, pitch, yaw in degrees, plus the errors."""
     fig, axes = plt.subplots(2, 1, figsize=(9, 6.5), sharex=True, gridspec_kw={"height_ratios": [2, 1]})
     colors = ("C0", "C1", "C2")
-    for k, (name, c) in enumerate(zip(NAMES, colors)):
+    for k, (name, c) in enumerate(zip(NAMES, colors, strict=True)):
         axes[0].plot(t, np.degrees(true_rpy[:, k]), "--", color=c, lw=1.2, label=f"{name} true")
     for label, rpy in est.items():
-        for k, (name, c) in enumerate(zip(NAMES, colors)):
+        for k, (name, c) in enumerate(zip(NAMES, colors, strict=True)):
             axes[0].plot(t, np.degrees(rpy[:, k]), "-", color=c, lw=0.8, alpha=0.8,
                          label=f"{name} {label}" if k == 0 or len(est) == 1 else None)
             err = np.degrees(np.angle(np.exp(1j * (rpy[:, k] - true_rpy[:, k]))))

@@ -1,7 +1,7 @@
 """The estimators compared on the same detections: the seed's, with OpenCV conic fits, and PnP."""
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 

@@ -9,12 +9,12 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-from pipeline.vision.camera import T, Camera
+from pipeline.rig.rotation import rpy_from_rotation
+from pipeline.vision.camera import Camera, T
 from pipeline.vision.deck import Deck
 from pipeline.vision.ellipse import Ellipse
 from pipeline.vision.estimator import Estimate
 from pipeline.vision.invalid import InvalidFrame
-from pipeline.rig.rotation import rpy_from_rotation
 
 PNP_FLAGS = {"ippe": cv2.SOLVEPNP_IPPE, "sqpnp": cv2.SOLVEPNP_SQPNP}
 

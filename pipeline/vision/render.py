@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from pipeline.vision.camera import T, Camera
+from pipeline.vision.camera import Camera, T
 from pipeline.vision.deck import Deck
 from pipeline.vision.ellipse import Conic, Ellipse, ellipse_from_conic
 from pipeline.vision.scene import View
@@ -34,7 +34,7 @@ def disk_conics(cam: Camera, deck: Deck, view: View) -> list[Conic]:
     """Image conics (pixel coordinates) of the 9 marker disks."""
     conics = []
     e1, e2 = view.R[:, 0], view.R[:, 1]
-    for P, rho in zip(deck.points, deck.disk_radii):
+    for P, rho in zip(deck.points, deck.disk_radii, strict=True):
         centre = view.p + view.R @ P - view.cam_pos
         H = cam.K @ T @ np.column_stack([e1, e2, centre])
         Hi = np.linalg.inv(H)
@@ -60,7 +60,7 @@ def draw_ellipse(img: np.ndarray, el: Ellipse, value: float, shift: int = 8) -> 
 def render(cam: Camera, deck: Deck, view: View, look: Look, rng: np.random.Generator | None = None,
            shift: int = 8) -> np.ndarray:
     """8-bit grey image (height, width) of the deck markers."""
-    img = np.full((cam.height, cam.width), int(round(look.background)), np.uint8)
+    img: np.ndarray = np.full((cam.height, cam.width), int(round(look.background)), np.uint8)
     for el in disk_ellipses(cam, deck, view):
         draw_ellipse(img, el, look.foreground, shift)
     if look.blur_sigma_px > 0:

@@ -47,7 +47,7 @@ def marker_world(deck: Deck, view: View) -> np.ndarray:
 def hover_views(R: np.ndarray, altitude: float, offsets: np.ndarray | None = None) -> list[View]:
     """Views for a stack of deck orientations R (N,3,3) with optional per-frame offsets (N,2)."""
     offs = np.zeros((len(R), 2)) if offsets is None else np.asarray(offsets, float)
-    return [hover_view(r, altitude, o) for r, o in zip(R, offs)]
+    return [hover_view(r, altitude, o) for r, o in zip(R, offs, strict=True)]
 
 
 def disk_offsets(rng: np.random.Generator, n: int, radius: float) -> np.ndarray:

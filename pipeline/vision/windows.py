@@ -23,7 +23,7 @@ def windows(t: np.ndarray, safe: np.ndarray, min_duration: float) -> list[tuple[
     dt = float(np.median(np.diff(t))) if len(t) > 1 else 0.0
     edges = np.diff(np.r_[0, np.asarray(safe, int), 0])
     starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
-    return [(int(a), int(b)) for a, b in zip(starts, ends) if t[b - 1] - t[a] + dt >= min_duration - 1e-9]
+    return [(int(a), int(b)) for a, b in zip(starts, ends, strict=True) if t[b - 1] - t[a] + dt >= min_duration - 1e-9]
 
 
 def window_mask(n: int, spans: list[tuple[int, int]]) -> np.ndarray:
@@ -33,7 +33,8 @@ def window_mask(n: int, spans: list[tuple[int, int]]) -> np.ndarray:
     return mask
 
 
-def landing_mask(t: np.ndarray, roll: np.ndarray, pitch: np.ndarray, threshold: float, min_duration: float) -> np.ndarray:
+def landing_mask(t: np.ndarray, roll: np.ndarray, pitch: np.ndarray, threshold: float,
+                 min_duration: float) -> np.ndarray:
     """(N,) bool: frames inside a landing window."""
     return window_mask(len(t), windows(t, safe_frames(roll, pitch, threshold), min_duration))
 
