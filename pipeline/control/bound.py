@@ -281,7 +281,8 @@ class TrackingBound:
         """∂g/∂w: row block l holds −Φ_x at x_l, −Φ_τ at τ_⌊l/S⌋ and I at x_{l+1}."""
         L = index.shape[0]
         blocks = fns.jac_step.map(L)(x, tau, mass, xf)[:2]
-        rows, cols, values = [], [], []
+        rows, cols = [], []
+        values: list[ca.MX | ca.DM] = []
         for k, (block, at) in enumerate(zip(blocks, (index[:, :NX], index[:, NX:]), strict=True)):
             rb, cb = (np.asarray(v) for v in fns.jac_step.sparsity_out(k).get_triplet())
             rows.append((NX * np.arange(L)[:, None] + rb).ravel())

@@ -7,8 +7,8 @@ from dataclasses import dataclass
 from omegaconf import MISSING
 
 from pipeline.control.config import TRAJECTORIES
-from pipeline.errors import in_range, non_negative, positive, require
 from pipeline.engine.fields import setting
+from pipeline.errors import in_range, non_negative, positive, require
 
 GROUP = "bound"
 MU_STRATEGIES = ("adaptive", "monotone")

@@ -75,6 +75,7 @@ from threadpoolctl import ThreadpoolController
 
 from pipeline.control import config, yardstick
 from pipeline.control.base import StepInfo, TensionController, pose_error
+from pipeline.control.observer import DisturbanceObserver
 from pipeline.control.plant import PlatformModel
 from pipeline.control.qp import DenseQP
 from pipeline.control.simulate import Reference
@@ -139,6 +140,9 @@ def zoh4(Ac: np.ndarray, T: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 class Mpc(TensionController):
     """Receding-horizon tension controller (module docstring); :meth:`preview` the reference before a run."""
 
+    qp: DenseQP
+    observer: DisturbanceObserver
+
     def __init__(self, model: PlatformModel, params: config.Mpc, model_mass: float | None = None) -> None:
         super().__init__(model, params, model_mass)
         T, m = self.period, self.m
@@ -163,7 +167,7 @@ class Mpc(TensionController):
         # accepts (2 of 1100 solves failed on `periodic`); 1e-9 meets them to 1e-14 at no measurable cost
         tight = {"primal_tol": 1e-9} if params.solver == "daqp" else None
         self.qp = DenseQP(self.N * m, len(self.starts) * m, params.solver, options=tight)
-        self._pre: dict[str, np.ndarray] | None = None
+        self._pre: dict[str, np.ndarray] = {}     # set by preview()
         self._blas = ThreadpoolController()
         self.reset()
 
@@ -263,7 +267,7 @@ class Mpc(TensionController):
         (module docstring: the stiffness at ``guess`` (K, m), the current d̂), and ∂B_c,0/∂θ (12, m), the first
         interval's sensitivity to θ = 1/m."""
         tm = self._terms(k0)
-        T, K, m = self.period, self.K, self.m
+        T, K = self.period, self.K
         avg = lambda a: 0.5 * (a[:-1] + a[1:])  # noqa: E731
         dB = tm["dB"]                                  # stiffness at both ends of interval k with the tensions of k
         stiff = 0.5 * (tm["dq"][:-1] + tm["dq"][1:]) + 0.5 * np.einsum("kirj,ki->krj", dB[:-1] + dB[1:], guess)
@@ -345,13 +349,15 @@ class Mpc(TensionController):
     def _shifted(self) -> np.ndarray:
         """The last good plan advanced by one period (its last sample held); the held tensions if none."""
         if self.plan is None:
+            assert self._hold is not None   # step() sets it before _solve
             return np.tile(self._hold, (self.K, 1))
         return np.vstack([self.plan[1:], self.plan[-1:]])
 
     def _solve(self, t: float, x: np.ndarray, ref: np.ndarray) -> tuple[np.ndarray, StepInfo]:
-        if self._pre is None:
+        if not self._pre:
             raise RuntimeError("Mpc: call preview(reference) before the first step (simulate() does)")
         t0 = time.perf_counter()
+        assert self._hold is not None   # step() sets it before _solve
         tau_prev = self._hold.copy()
         self._observe(x, t)
         guess = np.clip(self._shifted(), self.lo, self.hi)      # the plan between its rows may leave the limits

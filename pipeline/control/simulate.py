@@ -33,7 +33,7 @@ class Reference:
         """[q_d, q̇_d, q̈_d] (N,18)."""
         return np.hstack([self.pose, self.vel, self.acc])
 
-    def resample(self, dt: float) -> "Reference":
+    def resample(self, dt: float) -> Reference:
         """Linear interpolation onto t_0 + j dt (exact when the grids agree)."""
         n = int(np.floor((self.t[-1] - self.t[0]) / dt + 1e-9)) + 1
         t = self.t[0] + dt * np.arange(n)
@@ -110,7 +110,7 @@ def simulate(plant: Plant, controller: TensionController, ref: Reference, landin
     controller.reset()
     controller.preview(ref)
     completed, stop = True, N
-    for k, j in enumerate(idx):
+    for k, j in enumerate(idx.tolist()):
         if landing is not None and landing.announced and ref.t[j] >= landing.time_s - 1e-12:
             controller.set_model_mass(rig.mass + landing.mass_kg)
         tau[k] = controller.step(ref.t[j], X[j], R[j])
