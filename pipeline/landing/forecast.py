@@ -121,10 +121,11 @@ class Kalman:
         return float(g @ self.x), float(np.sqrt(max(g @ self.P @ g + self.H @ S @ self.H, 0.0)))
 
 
-_SPECTRAL: dict[tuple, list] = {}
+_SPECTRAL: dict[tuple, list[tuple[tuple[np.ndarray, np.ndarray, np.ndarray], np.ndarray]]] = {}
 
 
-def spectral_models(spectral: tuple[np.ndarray, np.ndarray], p: int, dt: float) -> list:
+def spectral_models(spectral: tuple[np.ndarray, np.ndarray], p: int,
+                    dt: float) -> list[tuple[tuple[np.ndarray, np.ndarray, np.ndarray], np.ndarray]]:
     """The roll and pitch oscillator models ((A, Q, H), stationary P) of the spectral model, built once per process
     for a given spectrum, p and dt (they depend on nothing else)."""
     key = (spectral[0].tobytes(), spectral[1].tobytes(), p, dt)
