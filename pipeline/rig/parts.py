@@ -10,7 +10,8 @@ The platform's parts (``rig.platform.mass_model: parts``): the deck plate (the p
 ``deck.thickness_m``, its top face the platform's top face, density ``deck.density_kg_m3``), one attachment
 fitting (``hardware``) centred on every cable's platform point b_i, and the lumped parts (``parts``: the seed's
 electronics, boxes; their centres [x, y, z] with z measured from the deck's bottom face, < 0 below it, so
-they follow the deck when a design changes the platform's height). The drone (``landing.drone``): mass, inertia about its CoM, its CoM
+they follow the deck when a design changes the platform's height). The drone (``landing.drone``): mass,
+inertia about its CoM, its CoM
 ``com_height_m`` above the deck's top face over the deck centre; ``point_mass`` puts its mass at the
 platform's CoM with no inertia of its own (the paper's reading, the default run). :func:`loaded` is the one
 payload model: the rig with the drone on deck, combined about the combined CoM.
@@ -81,26 +82,26 @@ def combine(bodies: Sequence[Body]) -> Body:
     """Sum of rigid bodies about the combined CoM (parallel-axis theorem, module docstring)."""
     M = sum(b.mass for b in bodies)
     c = sum(b.mass * np.asarray(b.com, float) for b in bodies) / M
-    I = np.zeros((3, 3))
+    inertia = np.zeros((3, 3))
     for b in bodies:
         d = np.asarray(b.com, float) - c
-        I += np.asarray(b.inertia, float) + b.mass * (d @ d * np.eye(3) - np.outer(d, d))
-    return Body(float(M), c, 0.5 * (I + I.T))
+        inertia += np.asarray(b.inertia, float) + b.mass * (d @ d * np.eye(3) - np.outer(d, d))
+    return Body(float(M), np.asarray(c), 0.5 * (inertia + inertia.T))
 
 
-def check_inertia(I: Any, key: str) -> np.ndarray:
+def check_inertia(tensor: Any, key: str) -> np.ndarray:
     """A physical inertia tensor: symmetric, positive definite, principal moments obeying the triangle
     inequality (I₁ + I₂ ≥ I₃ for every ordering); else PartsError naming ``key``."""
-    I = np.asarray(I, dtype=float)
-    if I.shape != (3, 3) or not np.allclose(I, I.T, atol=1e-12 * (1 + abs(I).max())):
-        raise PartsError(f"{key}: must be a symmetric 3x3 tensor (kg m^2), got {I.tolist()}")
-    ev = np.linalg.eigvalsh(I)
+    tensor = np.asarray(tensor, dtype=float)
+    if tensor.shape != (3, 3) or not np.allclose(tensor, tensor.T, atol=1e-12 * (1 + abs(tensor).max())):
+        raise PartsError(f"{key}: must be a symmetric 3x3 tensor (kg m^2), got {tensor.tolist()}")
+    ev = np.linalg.eigvalsh(tensor)
     if ev[0] <= 0:
         raise PartsError(f"{key}: must be positive definite; its principal moments are {ev.tolist()}")
     if ev[0] + ev[1] < ev[2] * (1 - 1e-9):
         raise PartsError(f"{key}: principal moments {ev.tolist()} violate the triangle inequality "
                          f"I1 + I2 >= I3 (no real mass distribution has them)")
-    return I
+    return tensor
 
 
 def _positive(value: Any, key: str) -> float:
@@ -196,12 +197,12 @@ def drone_from_dict(landing: Mapping[str, Any], key: str = "landing") -> Drone:
     mass = landing.get("mass_kg")
     if not (isinstance(mass, (int, float)) and mass >= 0):
         raise PartsError(f"{key}.mass_kg: must be >= 0, got {mass!r}")
-    I = check_inertia(d.get("inertia_kgm2"), f"{key}.drone.inertia_kgm2")
+    inertia = check_inertia(d.get("inertia_kgm2"), f"{key}.drone.inertia_kgm2")
     h = _positive(d.get("com_height_m"), f"{key}.drone.com_height_m")
     feet = np.asarray(d.get("feet_m"), dtype=float)
     if feet.ndim != 2 or feet.shape[1] != 2 or len(feet) < 3:
         raise PartsError(f"{key}.drone.feet_m: must list at least 3 feet as [x, y] (m), got {d.get('feet_m')!r}")
-    return Drone(float(mass), I, h, feet)
+    return Drone(float(mass), inertia, h, feet)
 
 
 def loaded(rig: Any, drone: Drone | None, payload: str) -> Any:

@@ -175,7 +175,7 @@ def check_poses(rig: Rig, p: np.ndarray, R: np.ndarray, wrench: np.ndarray | Non
     R = np.asarray(R, dtype=float)
     R = R[0] if R.ndim == 3 and len(R) == 1 else R      # one rotation for all poses: kept (3,3)
     legacy = conditions is None
-    if legacy:
+    if conditions is None:
         conditions = PAPER_CONDITIONS + (("floor",) if floor else ())
     unknown = [c for c in (*conditions, *evaluate) if c not in (CONDITIONS if c in conditions else COLUMNS)]
     if unknown:
@@ -184,7 +184,7 @@ def check_poses(rig: Rig, p: np.ndarray, R: np.ndarray, wrench: np.ndarray | Non
     if "wrench_feasible" in need:
         need.add("capacity_margin")
     order = {k: i for i, k in enumerate(dict.fromkeys(COLUMNS + KEYS))}     # the same column order in every process
-    out: dict[str, np.ndarray] = {k: np.zeros(len(p), dtype=bool) for k in sorted(need, key=order.get)
+    out: dict[str, np.ndarray] = {k: np.zeros(len(p), dtype=bool) for k in sorted(need, key=order.__getitem__)
                                   if k not in ("frame", "mesh")}
     out.update({k: np.zeros(len(p), dtype=bool) for k in ("frame", "mesh") if k in need})
     if "capacity_margin" in need:
@@ -243,7 +243,7 @@ tie: decided by round-off or FCL's own tolerance (its capsule test misjudged 25 
 class CaseMap:
     """One rotation case over the grid: the verdicts of :func:`check_poses` and the FCL comparison."""
 
-    rpy_deg: tuple[float, float, float]
+    rpy_deg: tuple[float, ...]     # (3,)
     verdicts: dict[str, np.ndarray]
     fcl: dict[str, dict[str, int]]     # per compared check: {"agree", "ties", "fast_only", "fcl_only"}
     fcl_poses: int
@@ -331,7 +331,7 @@ def refine_grid(evaluate: Callable[[np.ndarray], dict[str, np.ndarray]], axes: S
     while s > 1:
         h = s // 2
         flags = [key for key, v in out.items() if v.dtype == bool and (keys is None or key in keys)]
-        corner = sum(out[key][::s, ::s, ::s].astype(np.int64) << b for b, key in enumerate(flags))
+        corner = np.asarray(sum(out[key][::s, ::s, ::s].astype(np.int64) << b for b, key in enumerate(flags)))
         c = [k - 1 for k in corner.shape]
         cells = corner[:-1, :-1, :-1]
         bad = np.zeros(c, dtype=bool)
@@ -354,7 +354,11 @@ def refine_grid(evaluate: Callable[[np.ndarray], dict[str, np.ndarray]], axes: S
         for v in out.values():
             view = v[::h, ::h, ::h]
             view[fill] = np.nan if v.dtype.kind == "f" else v[::s, ::s, ::s][rep][fill]
-        run(lambda a, h=h: a[::h, ::h, ::h], new & touch, h)
+
+        def every(a: np.ndarray, h: int = h) -> np.ndarray:
+            return a[::h, ::h, ::h]
+
+        run(every, new & touch, h)
         s = h
     return {key: v[:n[0], :n[1], :n[2]].ravel() for key, v in out.items()}, count
 
@@ -379,12 +383,13 @@ def map_cases(rig: Rig, positions: np.ndarray, cases_rpy_deg: list[tuple[float, 
     rng = rng if rng is not None else np.random.default_rng(0)
     n_fcl = min(fcl_sample, len(positions))
     samples = [np.sort(rng.choice(len(positions), n_fcl, replace=False)) for _ in rotations]
-    options = dict(floor=floor, conditions=conditions, evaluate=evaluate, required_wrench=required_wrench)
 
     def case(R: np.ndarray) -> tuple[dict[str, np.ndarray], int]:
         check = functools.partial(check_poses, rig, R=R, chunk=chunk, frame_section=frame_section, scene=scene,
-                                  **options)
+                                  floor=floor, conditions=conditions, evaluate=evaluate,
+                                  required_wrench=required_wrench)
         if refine_levels:
+            assert axes is not None   # refine_levels needs the grid's axes
             return refine_grid(lambda p: check(p), axes, refine_levels, ("feasible",))
         return check(positions), len(positions)
 
