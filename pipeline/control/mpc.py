@@ -76,6 +76,7 @@ from threadpoolctl import ThreadpoolController
 from pipeline.control import config, yardstick
 from pipeline.control.base import StepInfo, TensionController, pose_error
 from pipeline.control.lag_model import Discrete, LagModel, augment
+from pipeline.control.observer import DisturbanceObserver
 from pipeline.control.plant import PlatformModel
 from pipeline.control.qp import DenseQP
 from pipeline.control.simulate import Reference
@@ -156,6 +157,9 @@ def zoh4(Ac: np.ndarray, T: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 class Mpc(TensionController):
     """Receding-horizon tension controller (module docstring); :meth:`preview` the reference before a run."""
 
+    qp: DenseQP
+    observer: DisturbanceObserver
+
     def __init__(self, model: PlatformModel, params: config.Mpc, model_mass: float | None = None,
                  actuator: LagModel | None = None) -> None:
         super().__init__(model, params, model_mass)
@@ -183,7 +187,7 @@ class Mpc(TensionController):
         # accepts (2 of 1100 solves failed on `periodic`); 1e-9 meets them to 1e-14 at no measurable cost
         tight = {"primal_tol": 1e-9} if params.solver == "daqp" else None
         self.qp = DenseQP(self.N * m, len(self.starts) * m, params.solver, options=tight)
-        self._pre: dict[str, np.ndarray] | None = None
+        self._pre: dict[str, np.ndarray] = {}     # set by preview()
         self._blas = ThreadpoolController()
         self.reset()
 
@@ -378,13 +382,15 @@ class Mpc(TensionController):
     def _shifted(self) -> np.ndarray:
         """The last good plan advanced by one period (its last sample held); the held tensions if none."""
         if self.plan is None:
+            assert self._hold is not None   # step() sets it before _solve
             return np.tile(self._hold, (self.K, 1))
         return np.vstack([self.plan[1:], self.plan[-1:]])
 
     def _solve(self, t: float, x: np.ndarray, ref: np.ndarray) -> tuple[np.ndarray, StepInfo]:
-        if self._pre is None:
+        if not self._pre:
             raise RuntimeError("Mpc: call preview(reference) before the first step (simulate() does)")
         t0 = time.perf_counter()
+        assert self._hold is not None   # step() sets it before _solve
         tau_prev = self._hold.copy()
         if self.act is not None and self._xa is None:       # at rest at the first command (lag_model.start)
             assert self.actuator is not None
