@@ -27,7 +27,8 @@ log = logging.getLogger(__name__)
 STATE, DESIRED, ERROR = [*POSE_COLS, *VEL_COLS], list(DESIRED_COLS), list(ERROR_COLS)
 
 
-@stage("bound", reads=("rig", "landing", "bound"), needs=("trajectory", "control"))
+@stage("bound", reads=("rig", "landing.mass_kg", "landing.time_s", "landing.announced", "landing.payload",
+                       "landing.drone", "bound"), needs=("trajectory", "control"))
 def run(ctx: StageContext) -> dict:
     bcfg = ctx.cfg.bound
     rig = ctx.cfg.rig

@@ -37,7 +37,9 @@ def _twin(ctx: StageContext, model: PlatformModel) -> TwinPlant:
     return twin
 
 
-@stage("control", reads=("rig", "controller", "landing", "plant", "sensors"), needs=("trajectory", "calibration"))
+@stage("control", reads=("rig", "controller", "landing.mass_kg", "landing.time_s", "landing.announced",
+                         "landing.payload", "landing.drone", "plant"), needs=("trajectory",),
+       reads_if={"sensors": "plant.kind=twin"}, needs_if={"calibration": "plant.kind=twin"})
 def run(ctx: StageContext) -> dict:
     params, rig, pcfg = ctx.cfg.controller, ctx.cfg.rig, ctx.cfg.plant
     traj = Trajectory.from_frame(ctx.read_table("trajectory", "trajectory"))
@@ -59,9 +61,7 @@ def run(ctx: StageContext) -> dict:
     ctx.table("steps", R.steps_table(sim), missing=("delta",))
     with ctx.mcap() as out:
         R.write_mcap(out, sim, ref, rig)
-    sensors = ctx.cfg.sensors
-    cmp = C.comparison(pcfg, params, sim, model, ref, rec.landing, twin, sensors.name, sensors.seed,
-                       lambda: ctx.rng(sensors.seed))
+    cmp = C.comparison(pcfg, params, sim, model, ref, rec.landing, twin, ctx.cfg.sensors if twin else None, ctx.rng)
     for name, fig, caption in [*R.run_figures(sim, rec, rig, params, traj_name), *cmp.figures]:
         ctx.figure(name, fig, caption)
     ctx.csv("cases", pd.json_normalize(cmp.cases))

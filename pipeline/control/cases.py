@@ -29,6 +29,7 @@ from pipeline.control.twin_loop import RigFeedback
 from pipeline.errors import ConfigError
 from pipeline.motion.names import ERROR_COLS
 from pipeline.rig.geometry import Rig
+from pipeline.sensing.config import Schema as SensorsConfig
 from pipeline.sensing.dynamics import TwinDynamics
 from pipeline.sensing.hardware import PlantRun, run_plant
 from pipeline.sensing.loadcell_model import LoadCellArray
@@ -195,11 +196,11 @@ def twin_study(pcfg: PlantConfig, plant: TwinPlant, model: PlatformModel, ref: R
 
 
 def comparison(pcfg: PlantConfig, own: config.Controller, own_sim: SimResult, model: PlatformModel, ref: Reference,
-               landing: Landing | None, twin: TwinPlant | None, sensors: str, seed: int,
-               rng: Callable[[], np.random.Generator]) -> Comparison:
+               landing: Landing | None, twin: TwinPlant | None, sensors: SensorsConfig | None,
+               rng: Callable[[int], np.random.Generator]) -> Comparison:
     """Every compared controller on the ideal plant (:func:`ideal_cases`), then on ``twin`` if given
-    (:func:`twin_study`); the run's own case's plant keys and ``S_at_rest``, S of a platform that never moves (what
-    doing nothing scores)."""
+    (:func:`twin_study`, the twin of ``sensors``, its draws from ``rng(sensors.seed)``); the run's own case's plant
+    keys and ``S_at_rest``, S of a platform that never moves (what doing nothing scores)."""
     rig = model.rig
     stick = yardstick.to_si(yardstick.load(pcfg.yardstick_file, pcfg.yardstick_trajectory,
                                            "plant.yardstick_file")[1])
@@ -210,7 +211,9 @@ def comparison(pcfg: PlantConfig, own: config.Controller, own_sim: SimResult, mo
     cases, traces = ideal_cases(pcfg.compare, own, own_sim, rig, model, ref, landing, stick)
     figures: list[tuple[str, Figure, str]] = []
     if twin is not None:
-        study = twin_study(pcfg, twin, model, ref, landing, stick, sensors, seed, rng)
+        assert sensors is not None, "a twin comes with its sensors config"
+        seed = sensors.seed
+        study = twin_study(pcfg, twin, model, ref, landing, stick, sensors.name, seed, lambda: rng(seed))
         out["twin"] = study.metrics
         cases, traces, figures = cases + study.cases, {**traces, **study.traces}, study.figures
     out["cases"] = cases

@@ -2,7 +2,8 @@
 (seed §4.1.1: 1 kg at t = 5 s; the paper's reading: a point mass at the CoM). Values in conf/landing/<option>.yaml."""
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field, replace
+import copy
+from dataclasses import asdict, dataclass, field
 from typing import TYPE_CHECKING, Any, ClassVar
 
 from omegaconf import MISSING
@@ -208,7 +209,7 @@ class Landing:
             return self
         from pipeline.rig.parts import PartsError, loaded
 
-        out = replace(self)
+        out = copy.copy(self)   # not replace(): a stage's partial Landing keeps its undeclared fields unread
         try:
             object.__setattr__(out, "loaded", loaded(rig, self.drone_body(), "rigid"))
         except PartsError as exc:

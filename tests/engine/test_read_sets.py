@@ -38,14 +38,14 @@ CHANGES = [
     ("landing.announced=true", {"control", "bound", "landing"}),   # the design search's landing is a wrench, never announced
     ("landing.payload=rigid", {"control", "bound", "design", "landing"}),
     ("landing.drone.com_height_m=0.05", {"control", "bound", "design", "landing"}),
-    # the experiment's keys live in the landing group, which control and bound read whole (they use none of them)
-    ("landing.hover.altitude_m=0.5", {"control", "bound", "landing"}),
+    # the experiment's keys share the landing group; control and bound read only the drone's five keys of it
+    ("landing.hover.altitude_m=0.5", {"landing"}),
     ("landing.processes=1", set()),
     ("bound.pad_s=0.3", {"bound"}),
     ("bound.processes=1", set()),
-    # the control stage reads sensors and needs calibration for plant=twin's twin, on every plant (per stage, not kind)
-    ("sensors.seed=3", {"fusion", "identify", "control", "bound"}),
-    ("calibration.outlier_z=3.0", {"calibration", "fusion", "identify", "control", "bound"}),
+    # the control stage reads sensors and needs calibration only for plant=twin (reads_if, needs_if: test below)
+    ("sensors.seed=3", {"fusion", "identify"}),
+    ("calibration.outlier_z=3.0", {"calibration", "fusion", "identify"}),
     ("plant.kind=twin", {"control", "bound"}),
     ("plant.compare.mpc.horizon_s=0.3", {"control", "bound"}),
     ("camera.altitude_m=6", {"camera", "landing"}),
@@ -88,6 +88,15 @@ def test_every_group_has_a_row():
 @pytest.mark.parametrize("override, expected", CHANGES, ids=[line for line, _ in CHANGES])
 def test_changing_one_key_recomputes_exactly_its_readers(override, expected):
     before, after = keys(_cfg()), keys(_cfg(override))
+    assert {name for name in before if before[name] != after[name]} == expected
+
+
+@pytest.mark.parametrize("override, expected", [
+    ("sensors.seed=3", {"fusion", "identify", "control", "bound"}),
+    ("calibration.outlier_z=3.0", {"calibration", "fusion", "identify", "control", "bound"}),
+])
+def test_on_plant_twin_the_control_stage_reads_the_sensors_and_needs_the_calibration(override, expected):
+    before, after = keys(_cfg("plant.kind=twin")), keys(_cfg("plant.kind=twin", override))
     assert {name for name in before if before[name] != after[name]} == expected
 
 
