@@ -29,35 +29,43 @@ platform:
     material: 6061-T6 aluminium
     density_kg_m3: 2700.0  # ASM Aerospace Specification Metals / MatWeb, Aluminum 6061-T6: 2.70 g/cm³
     thickness_m: ${..height}  # the whole block (the electronics hang below it); the variants H1, H2 inherit theirs
+    overhang_m: 0.001   # how far a part may reach past the deck's edge: the 101.52 mm Arduino Mega cannot lie within
+                        # D0's 100 mm square at any angle, so under D0 it overhangs 0.76 mm on each side
   hardware:             # one fitting per cable attachment point, centred on it
     name: eye screw
     mass_kg: 0.003      # ASSUMED: an M3 stainless eye screw with nut (no part named in the seed)
     size_m: [0.008, 0.008, 0.008]  # ASSUMED envelope; also the eyelet size the attachment spacing must exceed
+  # Layout under the deck (a builder's, ASSUMED: the seed's Fig. 4.7 shows the parts but gives no positions), seen
+  # from below, +y up: a 5 mm wiring layer on the deck's underside inside the eye screws at the bottom corners
+  # (their 8 mm boxes reach 4 mm below the deck and 4 mm in from each corner); the boards on 5 mm standoffs under
+  # it: the Mega along the -y half, the 9 V battery strapped under the Mega, the two HX711 stacks side by side in
+  # the +y half and the radio at the +y edge between them. No two boxes intersect (pipeline/rig/parts.py refuses
+  # that); the electronics reach 37.5 mm below the deck.
   parts:                # boxes; centre [x, y, z]: x, y body frame, z from the deck's bottom face (< 0: below it)
+    - name: wiring and mounting screws
+      mass_kg: 0.020    # ASSUMED
+      size_m: [0.08, 0.08, 0.005]   # a layer: x, y in [-0.04, 0.04] (clear of the corner eye screws), z in [-0.005, 0]
+      position_m: [0.0, 0.0, -0.0025]
     - name: Arduino Mega 2560 Rev3
       mass_kg: 0.037    # Arduino Mega 2560 Rev3 tech specs: weight 37 g, 101.52 × 53.3 mm
       size_m: [0.1015, 0.0533, 0.015]   # height ASSUMED (board, headers, USB-B jack)
-      position_m: [0.0, -0.0233, -0.0075]
+      position_m: [0.0, -0.02335, -0.0125]  # y in [-0.05, 0.0033], z in [-0.02, -0.005] (on the standoffs)
     - name: 9 V battery   # ASSUMED on board: the seed says only "independently powered by a 5-voltage power source"
       mass_kg: 0.045    # Duracell MN1604 (6LR61) datasheet: average weight 45 g, 48.5 × 26.5 × 17.5 mm
       size_m: [0.0485, 0.0265, 0.0175]
-      position_m: [0.0, -0.0233, -0.02375]  # below the Mega
+      position_m: [0.0, -0.02335, -0.02875]  # under the Mega: z in [-0.0375, -0.02]
     - name: HX711 amplifiers, 4 boards   # one per load cell (8 load cells, seed §4.2.2); two stacks of four
       mass_kg: 0.012    # ASSUMED 3 g per breakout board (HX711 datasheet gives the chip only)
       size_m: [0.034, 0.021, 0.02]
-      position_m: [0.025, 0.0265, -0.01]
+      position_m: [0.025, 0.015, -0.015]   # x in [0.008, 0.042], y in [0.0045, 0.0255], z in [-0.025, -0.005]
     - name: HX711 amplifiers, 4 boards
       mass_kg: 0.012    # ASSUMED, as above
       size_m: [0.034, 0.021, 0.02]
-      position_m: [-0.025, 0.0265, -0.01]
+      position_m: [-0.025, 0.015, -0.015]  # the mirror image in x
     - name: NRF24L01 radio module (HiLetgo)
       mass_kg: 0.004    # ASSUMED (29 × 15 mm board with its PCB antenna; no mass in the nRF24L01 datasheet)
       size_m: [0.029, 0.015, 0.012]
-      position_m: [0.0, 0.042, -0.006]
-    - name: wiring and mounting screws
-      mass_kg: 0.020    # ASSUMED
-      size_m: [0.08, 0.08, 0.005]
-      position_m: [0.0, 0.0, -0.0025]
+      position_m: [0.0, 0.038, -0.011]     # x in [-0.0145, 0.0145], y in [0.0305, 0.0455], z in [-0.017, -0.005]
 gravity: 9.81           # m/s², g of the rig's weight and dynamics (the seed's value)
 cable:
   diameter: 0.001       # chosen: the seed gives no diameter; used by the cable-interference test (3.4)

@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from pipeline.rig.geometry import Rig, RigError, make
-from pipeline.rig.parts import Body, PartsError, builder_violation, parts_body, platform_parts
+from pipeline.rig.parts import Body, PartsError, builder_violation, fitting_violation, parts_body, platform_parts
 
 CORNER_SIGNS = np.array([[1.0, 1.0], [-1.0, 1.0], [-1.0, -1.0], [1.0, -1.0]])
 """(sx, sy) of the four corners, in cable order."""
@@ -65,7 +65,7 @@ def cube_rig(name: str, frame_size: float, width: float, height: float, attach_o
                 bounds=[[-L / 2, L / 2], [-L / 2, L / 2], [0.0, L]], floor_z=0.0,
                 platform_box=np.array([width, width, height]) / 2.0,
                 groups={"upper": (0, 1, 2, 3), "lower": (4, 5, 6, 7)},
-                params=dict(zip(PARAMS, (L, float(width), float(height), float(attach_offset)))),
+                params=dict(zip(PARAMS, (L, float(width), float(height), float(attach_offset)), strict=True)),
                 geometry_key="platform")
 
 
@@ -82,14 +82,15 @@ def cube_rig_from_dict(cfg: Mapping[str, Any]) -> Rig:
 def parts_of(platform: Mapping[str, Any], width: float, height: float, attach_offset: float,
              check_builder: bool = True) -> Body:
     """The parts-based mass properties of a w x w x h platform of the family (``rig.platform.{deck, hardware,
-    parts}``); with ``check_builder`` a design a builder would refuse raises RigError (one line)."""
+    parts}``); with ``check_builder`` a design a builder would refuse raises RigError (one line), without it only
+    a part intersecting a fitting does (as platform_parts refuses parts outside the deck or intersecting)."""
     half = np.array([width, width, height]) / 2.0
     b = attachment_points(width, height, attach_offset)
     try:
         parts = platform_parts(platform, half, b)
     except PartsError as exc:
         raise RigError(str(exc)) from None
-    if check_builder and (why := builder_violation(parts, half, b)):
+    if why := (builder_violation(parts, half, b) if check_builder else fitting_violation(parts, len(b))):
         raise RigError(why)
     return parts_body(parts)
 

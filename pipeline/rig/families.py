@@ -12,7 +12,7 @@ import numpy as np
 from pipeline.rig.caspr import caspr_rig_from_dict
 from pipeline.rig.cube import cube_rig_from_dict, parts_of
 from pipeline.rig.geometry import Rig, RigError, explicit_rig
-from pipeline.rig.parts import Body, PartsError, parts_body, platform_parts
+from pipeline.rig.parts import Body, PartsError, fitting_violation, parts_body, platform_parts
 
 BUILDERS = {"cube": cube_rig_from_dict, "explicit": explicit_rig, "caspr": caspr_rig_from_dict}
 
@@ -39,16 +39,20 @@ def _built(text: str, stamp: tuple[int, int] | None) -> Rig:
 
 def described_parts(cfg: Mapping[str, Any]) -> Body | None:
     """The parts-based mass properties of the rig config's platform whatever its ``mass_model`` (builder
-    constraints not checked: D0's electronics hang below its 25 mm block), None when no deck is described."""
+    constraints not checked: D0's electronics hang below its 25 mm block; parts intersecting each other, the deck
+    or a fitting, or outside the deck, are refused), None when no deck is described."""
     p = cfg.get("platform") or {}
     if not p.get("deck"):
         return None
     if cfg.get("family", "cube") == "cube":
         return parts_of(p, p["width"], p["height"], p["attach_offset"], check_builder=False)
     if cfg.get("family") == "explicit" and p.get("box") is not None:
+        b = np.asarray(cfg["cables"]["attachments"], float)
         try:
-            return parts_body(platform_parts(p, np.asarray(p["box"], float) / 2.0,
-                                             np.asarray(cfg["cables"]["attachments"], float)))
+            parts = platform_parts(p, np.asarray(p["box"], float) / 2.0, b)
         except PartsError as exc:
             raise RigError(str(exc)) from None
+        if why := fitting_violation(parts, len(b)):
+            raise RigError(why)
+        return parts_body(parts)
     return None

@@ -10,7 +10,10 @@ The platform's parts (``rig.platform.mass_model: parts``): the deck plate (the p
 ``deck.thickness_m``, its top face the platform's top face, density ``deck.density_kg_m3``), one attachment
 fitting (``hardware``) centred on every cable's platform point b_i, and the lumped parts (``parts``: the seed's
 electronics, boxes; their centres [x, y, z] with z measured from the deck's bottom face, < 0 below it, so
-they follow the deck when a design changes the platform's height). The drone (``landing.drone``): mass, inertia about its CoM, its CoM
+they follow the deck when a design changes the platform's height). A layout a builder could make: no lumped
+part's box intersects another's, the deck's or a fitting's (boxes along the body axes intersect when they overlap
+on all three axes; touching is allowed), and each lies within the deck's x-y outline, up to
+``deck.overhang_m``. The drone (``landing.drone``): mass, inertia about its CoM, its CoM
 ``com_height_m`` above the deck's top face over the deck centre; ``point_mass`` puts its mass at the
 platform's CoM with no inertia of its own (the paper's reading, the default run). :func:`loaded` is the one
 payload model: the rig with the drone on deck, combined about the combined CoM.
@@ -81,31 +84,37 @@ def combine(bodies: Sequence[Body]) -> Body:
     """Sum of rigid bodies about the combined CoM (parallel-axis theorem, module docstring)."""
     M = sum(b.mass for b in bodies)
     c = sum(b.mass * np.asarray(b.com, float) for b in bodies) / M
-    I = np.zeros((3, 3))
+    Ic = np.zeros((3, 3))
     for b in bodies:
         d = np.asarray(b.com, float) - c
-        I += np.asarray(b.inertia, float) + b.mass * (d @ d * np.eye(3) - np.outer(d, d))
-    return Body(float(M), c, 0.5 * (I + I.T))
+        Ic += np.asarray(b.inertia, float) + b.mass * (d @ d * np.eye(3) - np.outer(d, d))
+    return Body(float(M), c, 0.5 * (Ic + Ic.T))
 
 
-def check_inertia(I: Any, key: str) -> np.ndarray:
+def check_inertia(value: Any, key: str) -> np.ndarray:
     """A physical inertia tensor: symmetric, positive definite, principal moments obeying the triangle
     inequality (I₁ + I₂ ≥ I₃ for every ordering); else PartsError naming ``key``."""
-    I = np.asarray(I, dtype=float)
-    if I.shape != (3, 3) or not np.allclose(I, I.T, atol=1e-12 * (1 + abs(I).max())):
-        raise PartsError(f"{key}: must be a symmetric 3x3 tensor (kg m^2), got {I.tolist()}")
-    ev = np.linalg.eigvalsh(I)
+    T = np.asarray(value, dtype=float)
+    if T.shape != (3, 3) or not np.allclose(T, T.T, atol=1e-12 * (1 + abs(T).max())):
+        raise PartsError(f"{key}: must be a symmetric 3x3 tensor (kg m^2), got {T.tolist()}")
+    ev = np.linalg.eigvalsh(T)
     if ev[0] <= 0:
         raise PartsError(f"{key}: must be positive definite; its principal moments are {ev.tolist()}")
     if ev[0] + ev[1] < ev[2] * (1 - 1e-9):
         raise PartsError(f"{key}: principal moments {ev.tolist()} violate the triangle inequality "
                          f"I1 + I2 >= I3 (no real mass distribution has them)")
-    return I
+    return T
 
 
 def _positive(value: Any, key: str) -> float:
     if not (isinstance(value, (int, float)) and not isinstance(value, bool) and value > 0):
         raise PartsError(f"{key}: must be a number > 0, got {value!r}")
+    return float(value)
+
+
+def _non_negative(value: Any, key: str) -> float:
+    if not (isinstance(value, (int, float)) and not isinstance(value, bool) and value >= 0):
+        raise PartsError(f"{key}: must be a number >= 0, got {value!r}")
     return float(value)
 
 
@@ -133,16 +142,50 @@ def platform_parts(platform: Mapping[str, Any], half: np.ndarray, attachments: n
     hw_mass = _positive(hw.get("mass_kg"), f"{key}.hardware.mass_kg")
     hw_size = tuple(_vec(hw.get("size_m"), 3, f"{key}.hardware.size_m", positive=True))
     out += [Part(f"{hw.get('name', 'fitting')} {i}", hw_mass, hw_size, tuple(b)) for i, b in enumerate(attachments)]
+    overhang = _non_negative(deck.get("overhang_m"), f"{key}.deck.overhang_m")
     for i, p in enumerate(platform.get("parts") or []):
         k = f"{key}.parts[{i}]"
         pos = _vec(p.get("position_m"), 3, f"{k}.position_m")
-        if np.any(np.abs(pos[:2]) > half[:2] * (1 + 1e-9)):
-            raise PartsError(f"{k}.position_m: part {p.get('name')!r} at {pos.tolist()} lies outside the platform's "
-                             f"outline (|x| <= {half[0]}, |y| <= {half[1]}); move it onto the platform")
+        size = _vec(p.get("size_m"), 3, f"{k}.size_m", positive=True)
+        reach = np.abs(pos[:2]) + size[:2] / 2
+        if np.any(reach > half[:2] + overhang + 1e-9):
+            raise PartsError(f"{k}.position_m: part {p.get('name')!r} at {pos.tolist()} ({size.tolist()} m) reaches "
+                             f"|x|, |y| = {reach.round(5).tolist()} m, outside the deck's outline (|x| <= {half[0]}, "
+                             f"|y| <= {half[1]}, + {key}.deck.overhang_m = {overhang}); move it onto the platform")
         centre = (pos[0], pos[1], half[2] - t + pos[2])
         out.append(Part(str(p.get("name", f"part {i}")), _positive(p.get("mass_kg"), f"{k}.mass_kg"),
-                        tuple(_vec(p.get("size_m"), 3, f"{k}.size_m", positive=True)), centre))
+                        tuple(size), centre))
+    lumped = out[1 + len(attachments):]
+    if why := overlap_violation(lumped, [out[0], *lumped], [f"{key}.deck", *_keys(lumped, key)], key):
+        raise PartsError(why)
     return out
+
+
+def _keys(lumped: Sequence[Part], key: str) -> list[str]:
+    return [f"{key}.parts[{i}]" for i in range(len(lumped))]
+
+
+def overlap_m(a: Part, b: Part) -> np.ndarray:
+    """Per-axis overlap (m) of two boxes with edges along the body axes: min(a⁺, b⁺) − max(a⁻, b⁻), where
+    a± = centre ± size/2; they intersect when all three are > 0 (touching faces, 0, are allowed)."""
+    pa, pb, ha, hb = (np.asarray(v, float) for v in (a.position_m, b.position_m, a.size_m, b.size_m))
+    return np.minimum(pa + ha / 2, pb + hb / 2) - np.maximum(pa - ha / 2, pb - hb / 2)
+
+
+def overlap_violation(lumped: Sequence[Part], others: Sequence[Part], other_keys: Sequence[str],
+                      key: str = "rig.platform") -> str | None:
+    """The first lumped part (``{key}.parts[i]``, in order) whose box intersects another box of ``others``
+    (named ``other_keys``; a part never collides with itself), as a one-line message; None when none does."""
+    for i, a in enumerate(lumped):
+        for b, bkey in zip(others, other_keys, strict=True):
+            if b is a:
+                continue
+            d = overlap_m(a, b)
+            if np.all(d > 1e-9):
+                mm = " x ".join(f"{v * 1e3:.3g}" for v in d)
+                return (f"{key}.parts[{i}].position_m: part {a.name!r} overlaps {b.name!r} ({bkey}) by {mm} mm "
+                        f"(x, y, z); move one of them (boxes may touch, not intersect)")
+    return None
 
 
 def parts_body(parts: Sequence[Part]) -> Body:
@@ -154,8 +197,9 @@ def builder_violation(parts: Sequence[Part], half: np.ndarray, attachments: np.n
                       height_key: str = "rig.platform.height", spacing_key: str = "rig.platform.attach_offset",
                       key: str = "rig.platform") -> str | None:
     """What a builder would refuse, or None: the electronics (parts other than the deck and the fittings)
-    must fit in the platform box below the deck (platform height >= deck + electronics), and the attachment
-    points must be at least a fitting's size apart (its largest edge)."""
+    must fit in the platform box below the deck (platform height >= deck + electronics), the attachment
+    points must be at least a fitting's size apart (its largest edge), and no part may intersect a fitting
+    (:func:`fitting_violation`; :func:`platform_parts` already refused parts intersecting each other or the deck)."""
     deck, fittings, lumped = parts[0], parts[1:1 + len(attachments)], parts[1 + len(attachments):]
     depth = max([(half[2] - deck.size_m[2]) - (p.position_m[2] - p.size_m[2] / 2) for p in lumped] + [0.0])
     room = 2 * half[2] - deck.size_m[2]
@@ -171,7 +215,14 @@ def builder_violation(parts: Sequence[Part], half: np.ndarray, attachments: np.n
         i, j = np.unravel_index(int(np.argmin(dist)), dist.shape)
         return (f"{spacing_key}: attachment points {i} and {j} are {dist[i, j] * 1e3:.3g} mm apart, less "
                 f"than a fitting ({key}.hardware.size_m, {eyelet * 1e3:.3g} mm); move them apart")
-    return None
+    return fitting_violation(parts, len(attachments), key)
+
+
+def fitting_violation(parts: Sequence[Part], fittings: int, key: str = "rig.platform") -> str | None:
+    """A lumped part intersecting an attachment fitting (:func:`overlap_violation`), or None; ``parts`` as
+    :func:`platform_parts` returns them (the deck, then ``fittings`` fittings, then the lumped parts)."""
+    fitted, lumped = parts[1:1 + fittings], parts[1 + fittings:]
+    return overlap_violation(lumped, fitted, [f"{key}.hardware (at attachment {i})" for i in range(fittings)], key)
 
 
 def deck_violation(rig_cfg: Mapping[str, Any], landing: Mapping[str, Any]) -> str | None:
@@ -196,12 +247,12 @@ def drone_from_dict(landing: Mapping[str, Any], key: str = "landing") -> Drone:
     mass = landing.get("mass_kg")
     if not (isinstance(mass, (int, float)) and mass >= 0):
         raise PartsError(f"{key}.mass_kg: must be >= 0, got {mass!r}")
-    I = check_inertia(d.get("inertia_kgm2"), f"{key}.drone.inertia_kgm2")
+    inertia = check_inertia(d.get("inertia_kgm2"), f"{key}.drone.inertia_kgm2")
     h = _positive(d.get("com_height_m"), f"{key}.drone.com_height_m")
     feet = np.asarray(d.get("feet_m"), dtype=float)
     if feet.ndim != 2 or feet.shape[1] != 2 or len(feet) < 3:
         raise PartsError(f"{key}.drone.feet_m: must list at least 3 feet as [x, y] (m), got {d.get('feet_m')!r}")
-    return Drone(float(mass), I, h, feet)
+    return Drone(float(mass), inertia, h, feet)
 
 
 def loaded(rig: Any, drone: Drone | None, payload: str) -> Any:

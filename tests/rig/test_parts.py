@@ -11,7 +11,17 @@ from pipeline.errors import ConfigError
 from pipeline.rig import RigError, rig_from_dict
 from pipeline.rig.cube import cuboid_inertia
 from pipeline.rig.families import described_parts
-from pipeline.rig.parts import Body, Drone, PartsError, check_inertia, combine, loaded
+from pipeline.rig.parts import (
+    Body,
+    Drone,
+    Part,
+    PartsError,
+    check_inertia,
+    combine,
+    loaded,
+    overlap_m,
+    overlap_violation,
+)
 
 SEED_MASS = 0.858   # seed §4.2: "The platform has a total mass of 0.858 kg"
 
@@ -147,6 +157,9 @@ def test_explicit_family_parts_match_pinocchio():
     parts = {k: d0["platform"][k] for k in ("deck", "hardware", "parts")}
     parts["deck"] = {**parts["deck"], "thickness_m": 0.006}
     cfg["platform"] = {**cfg["platform"], **parts, "mass_model": "parts", "box": [0.1, 0.1, 0.06]}
+    # D0's points moved onto the 6 cm box's faces (z = ±0.03): at D0's ±0.0125 the lower eye screws would sit
+    # inside the box, in the electronics (refused: tests below)
+    cfg["cables"]["attachments"] = [[x, y, 0.03 * np.sign(z)] for x, y, z in cfg["cables"]["attachments"]]
     rig = rig_from_dict(cfg)
     ref = _pinocchio_sum({"platform": {**d0["platform"], **parts}}, cfg["cables"]["attachments"], (0.1, 0.1, 0.06))
     assert rig.mass == pytest.approx(ref.mass, rel=1e-12)
@@ -155,3 +168,87 @@ def test_explicit_family_parts_match_pinocchio():
     cfg["platform"]["box"] = [0.1, 0.1, 0.03]   # no room under the deck for the 32.5 mm of electronics
     with pytest.raises(RigError, match=r"^rig.platform.box: 0.03 m leaves 0.024 m under the 0.006 m deck"):
         rig_from_dict(cfg)
+
+
+# --- layout: no two boxes intersect, every part on the deck (hand-computed boxes) ---
+
+def test_box_overlap_by_hand():
+    a = Part("a", 1.0, (0.02, 0.02, 0.02), (0.0, 0.0, 0.0))        # [-10, 10] mm on every axis
+    b = Part("b", 1.0, (0.02, 0.01, 0.04), (0.015, 0.005, 0.0))    # x [5, 25], y [0, 10], z [-20, 20] mm
+    np.testing.assert_allclose(overlap_m(a, b), [0.005, 0.010, 0.020], atol=1e-15)
+    touching = Part("c", 1.0, (0.02, 0.02, 0.02), (0.02, 0.0, 0.0))  # shares the face x = 10 mm with a
+    assert overlap_violation([a], [touching], ["k.c"]) is None
+    msg = overlap_violation([a], [a, b], ["k.a", "k.b"], key="k")
+    assert msg == ("k.parts[0].position_m: part 'a' overlaps 'b' (k.b) by 5 x 10 x 20 mm (x, y, z); move one of "
+                   "them (boxes may touch, not intersect)")
+
+
+def _interval(centre, size):
+    return [(c - s / 2, c + s / 2) for c, s in zip(centre, size, strict=True)]
+
+
+def test_d0_layout_boxes_do_not_intersect_and_lie_on_the_deck():
+    """D0's shipped parts as intervals in the body frame (the deck's bottom face at z = -h/2 since the deck is the
+    whole block), the eye screws on the cube family's points: no pair of boxes overlaps on all three axes."""
+    cfg = compose_group("rig", "d0")
+    p = cfg["platform"]
+    w, h, c = p["width"], p["height"], p["attach_offset"]
+    boxes = {f"parts[{i}]": _interval(np.add(q["position_m"], [0, 0, -h / 2]), q["size_m"])
+             for i, q in enumerate(p["parts"])}
+    lumped = list(boxes)
+    points = [b for sx, sy in ((1, 1), (-1, 1), (-1, -1), (1, -1))
+              for b in ((sx * w / 2, sy * w / 2, -h / 2), (sx * (w / 2 - c), sy * w / 2, h / 2))]
+    boxes |= {f"screw {i}": _interval(b, p["hardware"]["size_m"]) for i, b in enumerate(points)}
+    boxes["deck"] = _interval((0, 0, 0), (w, w, h))
+    for k in lumped:
+        for other, box in boxes.items():
+            if other != k:
+                depth = [min(a[1], b[1]) - max(a[0], b[0]) for a, b in zip(boxes[k], box, strict=True)]
+                assert min(depth) <= 1e-12, (k, other, depth)
+        (x0, x1), (y0, y1), _ = boxes[k]
+        assert max(abs(x0), abs(x1), abs(y0), abs(y1)) <= w / 2 + p["deck"]["overhang_m"] + 1e-12, k
+    # the one overhang allowed is the Mega's: 101.5 mm on a 100 mm deck
+    assert abs(described_parts(cfg).mass / SEED_MASS - 1) < 0.05
+
+
+PARTS = ["platform.mass_model=parts", "platform.height=0.08", "platform.deck.thickness_m=0.01"]
+
+
+@pytest.mark.parametrize("override, line", [
+    # the first HX711 stack moved 11.5 mm to +y onto the radio: x [8, 42] ∩ [-14.5, 14.5], y [16, 37] ∩ [30.5, 45.5],
+    # z [-25, -5] ∩ [-17, -5] mm (from the deck's bottom face)
+    ("platform.parts.3.position_m=[0.025,0.0265,-0.015]",
+     "rig.platform.parts[3].position_m: part 'HX711 amplifiers, 4 boards' overlaps 'NRF24L01 radio module (HiLetgo)' "
+     "(rig.platform.parts[5]) by 6.5 x 6.5 x 12 mm (x, y, z)"),
+    # the Mega up against the deck, through the 5 mm wiring layer: x 80, y [-40, 40] ∩ [-50, 3.3], z 5 mm
+    ("platform.parts.1.position_m=[0.0,-0.02335,-0.0075]",
+     "rig.platform.parts[0].position_m: part 'wiring and mounting screws' overlaps 'Arduino Mega 2560 Rev3' "
+     "(rig.platform.parts[1]) by 80 x 43.3 x 5 mm (x, y, z)"),
+    # the wiring layer 0.5 mm up into the deck: z [-4.5, 0.5] mm
+    ("platform.parts.0.position_m=[0.0,0.0,-0.002]",
+     "rig.platform.parts[0].position_m: part 'wiring and mounting screws' overlaps 'deck (6061-T6 aluminium)' "
+     "(rig.platform.deck) by 80 x 80 x 0.5 mm (x, y, z)"),
+    # the Mega 1 mm to +x: it reaches 51.75 mm, past the 50 mm edge + the 1 mm overhang
+    ("platform.parts.1.position_m=[0.001,-0.02335,-0.0125]",
+     "rig.platform.parts[1].position_m: part 'Arduino Mega 2560 Rev3' at [0.001, -0.02335, -0.0125]"),
+    ("platform.deck.overhang_m=-0.001", "rig.platform.deck.overhang_m: must be a number >= 0"),
+])
+def test_layout_refused_one_line(override, line):
+    with pytest.raises(ConfigError) as err:
+        compose_group("rig", "d0", *PARTS, override)
+    msg = str(err.value)
+    assert msg.startswith(line) and "\n" not in msg, msg
+
+
+def test_a_part_on_an_eye_screw_is_refused():
+    """D0's points on a 6 cm explicit box with a 6 mm deck: the lower eye screw 6 at (-25, -50, 12.5) mm, 8 mm box,
+    sits in the Mega (x [-50.75, 50.75], y [-50, 3.3], z [24 - 20, 24 - 5] mm): 8 x 4 x 8 mm."""
+    d0 = compose_group("rig", "d0")
+    cfg = compose_group("rig", "explicit_d0")
+    cfg["platform"] = {**cfg["platform"], **{k: d0["platform"][k] for k in ("deck", "hardware", "parts")},
+                       "mass_model": "parts", "box": [0.1, 0.1, 0.06]}
+    cfg["platform"]["deck"] = {**cfg["platform"]["deck"], "thickness_m": 0.006}
+    with pytest.raises(RigError) as err:
+        rig_from_dict(cfg)
+    assert str(err.value).startswith("rig.platform.parts[1].position_m: part 'Arduino Mega 2560 Rev3' overlaps "
+                                     "'eye screw 6' (rig.platform.hardware (at attachment 6)) by 8 x 4 x 8 mm")
