@@ -21,10 +21,11 @@ log = logging.getLogger(__name__)
 FIGURES = {1: "3.8", 2: "3.9", 6: "3.10"}   # case -> seed figure it mirrors
 
 
-@stage("workspace", reads=("rig", "workspace"))
+@stage("workspace", reads=("rig", "workspace", "landing.mass_kg", "landing.payload", "landing.drone"))
 def run(ctx: StageContext) -> dict[str, Any]:
     cfg: WorkspaceConfig = ctx.cfg.workspace
     rig = ctx.cfg.rig
+    carried = report.carried(rig, ctx.cfg.plain["landing"]) if cfg.drone_on_deck else rig
     bounds, axes = report.grid(rig, cfg)
     frame_section = cfg.frame_member_m or None
     meshes = report.meshes(cfg)
@@ -34,7 +35,7 @@ def run(ctx: StageContext) -> dict[str, Any]:
     log.info("[workspace] %s: %d positions x %d cases, conditions %s, FCL sample %d per case", rig.name,
              len(positions), len(cfg.cases), conditions, cfg.fcl_sample)
     start = time.perf_counter()
-    maps = map_cases(rig, positions, cfg.cases, frame_section=frame_section,
+    maps = map_cases(carried, positions, cfg.cases, frame_section=frame_section,
                      scene=CollisionScene(rig, obstacles) if meshes else None, fcl_sample=cfg.fcl_sample,
                      rng=ctx.rng(cfg.seed), threads=cfg.threads, chunk=cfg.chunk, euler=cfg.euler, floor=cfg.floor,
                      conditions=conditions,
@@ -58,7 +59,9 @@ def run(ctx: StageContext) -> dict[str, Any]:
         "capacity_margin_normalisation": "tension space (N): the largest delta with every cable within "
                                          "[min + delta, max - delta] at every required wrench; NaN where not static",
         "cases": cases, "seconds": round(seconds, 3), "fcl": s.pop("fcl"),
-        "rig": report.mass_metrics(rig, ctx.cfg.plain["rig"]), **s,
+        "rig": report.mass_metrics(rig, ctx.cfg.plain["rig"]),
+        "drone_on_deck": report.drone_metrics(rig, carried, ctx.cfg.plain["landing"]),
+        **s,
     }
     for k, m in enumerate(maps, 1):
         cols = {"x": positions[:, 0], "y": positions[:, 1], "z": positions[:, 2]}

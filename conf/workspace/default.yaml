@@ -17,6 +17,9 @@ conditions: [static, cable_cable, cable_platform, frame, mesh, floor]
 columns: [static, wrench_feasible, capacity_margin, wrench_closure, cable_cable, line_cable_cable, cable_platform, frame, mesh, floor]
 floor: true              # the platform cannot go through the ground (the paper's rigs: the frame's ground face)
 required_wrench: [0, 0, 0, 0, 0, 0]  # half-widths [Fx, Fy, Fz, Mx, My, Mz] (N, N m) of a box around gravity
+drone_on_deck: false     # false: the platform alone (the seed's Table 3.1/3.2). true: the gravity wrench of the platform
+                         # carrying the landing's drone (landing.mass_kg) as landing.payload models it: point_mass adds
+                         # its mass at the CoM, rigid the drone on the deck: combined mass and CoM, m g [e_z; (R c) x e_z]
 cases:                   # Table 3.1, [roll, pitch, yaw] deg
   - [0, 0, 0]
   - [0, 0, 2]

@@ -273,3 +273,9 @@ def loaded(rig: Any, drone: Drone | None, payload: str) -> Any:
     for a in frozen:
         a.setflags(write=False)
     return replace(rig, mass=body.mass, com=frozen[0], inertia=frozen[1])
+
+
+def carried(rig: Any, landing: Mapping[str, Any]) -> Any:
+    """The rig with the landing's drone (``landing.{mass_kg, payload, drone}``) on deck as ``landing.payload``
+    models it (:func:`loaded`); the rig itself when the landing has no drone (mass 0)."""
+    return loaded(rig, drone_from_dict(landing), str(landing.get("payload")))

@@ -44,6 +44,7 @@ class WorkspaceConfig:
     columns: list[str] = MISSING    # further conditions/columns computed and written (pipeline.rig.conditions.COLUMNS)
     floor: bool = MISSING           # the platform may not go below the rig's floor plane (needs rig floor_z)
     required_wrench: list[float] = MISSING  # half-widths [Fx, Fy, Fz, Mx, My, Mz] (N, N m) around gravity
+    drone_on_deck: bool = MISSING   # gravity of the platform carrying the landing's drone (landing.payload's model)
     refine: bool = MISSING          # coarse grid refined where feasibility changes
     refine_levels: int = MISSING    # coarse grid = every 2^levels-th node
     grid: str = MISSING             # cells: cell centres (volume fractions); nodes: grid nodes incl. faces

@@ -13,6 +13,7 @@ from pipeline.engine.artifacts import ROOT
 from pipeline.errors import ConfigError
 from pipeline.mcap_log import stamp
 from pipeline.report.paper import paper_rows, paper_value, seed_table
+from pipeline.rig import parts
 from pipeline.rig.collision import Obstacle, load_mesh
 from pipeline.rig.conditions import run_conditions
 from pipeline.rig.families import described_parts
@@ -78,6 +79,22 @@ def case_metrics(m: CaseMap, applies: dict[str, bool], refined: bool) -> dict[st
         out["evaluated_poses"] = m.evaluated
     out["fcl"] = {"poses": m.fcl_poses, **m.fcl, "differ": m.differ}
     return out
+
+
+def carried(rig: Rig, landing: dict[str, Any]) -> Rig:
+    """The rig carrying the landing's drone as ``landing.payload`` models it (pipeline.rig.parts.carried): the
+    workspace's gravity wrench is then that rig's, m g [e_z; (R c) x e_z] with the combined mass and CoM."""
+    try:
+        return parts.carried(rig, landing)
+    except parts.PartsError as exc:
+        raise ConfigError(str(exc)) from None
+
+
+def drone_metrics(rig: Rig, carried_rig: Rig, landing: dict[str, Any]) -> bool | dict[str, Any]:
+    """False for the platform alone, else the payload model and the loaded platform whose gravity the map used."""
+    if carried_rig is rig:
+        return False
+    return {"payload": landing["payload"], "mass_kg": carried_rig.mass, "com_m": np.asarray(carried_rig.com).tolist()}
 
 
 def mass_metrics(rig: Rig, rig_cfg: dict[str, Any]) -> dict[str, Any]:

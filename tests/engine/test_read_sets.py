@@ -10,10 +10,10 @@ from hydra import compose, initialize_config_dir
 from omegaconf import DictConfig, OmegaConf
 from omegaconf.errors import ConfigAttributeError
 
-from pipeline.engine import config, runner
 from pipeline.control.config import EsClfQp
-from pipeline.errors import ConfigError
+from pipeline.engine import config, runner
 from pipeline.engine.runner import cache_key, plan, registry, view
+from pipeline.errors import ConfigError
 from tests.helpers import ROOT
 
 DOWNSTREAM_OF_TRAJECTORY = {"trajectory", "control", "bound", "fusion", "identify"}
@@ -30,15 +30,18 @@ CHANGES = [
     ("workspace.fcl_sample=10", {"workspace"}),
     ("workspace.grid=nodes", {"workspace", "design"}),
     ("workspace.frame_member_m=0.03", {"workspace", "design"}),
+    ("workspace.drone_on_deck=true", {"workspace"}),   # the gravity wrench of the map only, not the trajectory's check
     ("workspace.threads=1", set()),          # settings: cannot change an output, key nothing
     ("workspace.chunk=1000", set()),
     ("trajectory.duration_s=8", {"design", "landing"} | DOWNSTREAM_OF_TRAJECTORY),
     ("controller.penalty=50", {"control", "bound", "fusion", "identify", "landing"}),
     ("controller.rate_hz=50", {"control", "bound", "fusion", "identify", "landing"}),
-    ("landing.mass_kg=2", {"control", "bound", "design", "landing"}),
-    ("landing.announced=true", {"control", "bound", "landing"}),   # the design search's landing is a wrench, never announced
-    ("landing.payload=rigid", {"control", "bound", "design", "landing"}),
-    ("landing.drone.com_height_m=0.05", {"control", "bound", "design", "landing"}),
+    ("landing.mass_kg=2", {"workspace", "control", "bound", "design", "landing"}),
+    # the design search's landing is a wrench, never announced
+    ("landing.announced=true", {"control", "bound", "landing"}),
+    ("landing.payload=rigid", {"workspace", "control", "bound", "design", "landing"}),
+    ("landing.drone.com_height_m=0.05", {"workspace", "control", "bound", "design", "landing"}),
+    # (the workspace reads the drone's keys for workspace.drone_on_deck, on either setting: a read-set is per stage)
     # the experiment's keys live in the landing group, which control and bound read whole (they use none of them)
     ("landing.hover.altitude_m=0.5", {"control", "bound", "landing"}),
     ("landing.processes=1", set()),
@@ -137,7 +140,7 @@ def test_a_stage_sees_only_what_keys_it():
     assert set(v) == {"trajectory", "rig", "workspace", "ship", "seed"}
     assert set(v.workspace) == {"conditions", "floor", "chunk"}   # chunk: a setting, keying nothing
     with pytest.raises(ConfigAttributeError):
-        v.workspace.threads
+        _ = v.workspace.threads
     with pytest.raises(ConfigError, match="^controller: stage 'trajectory' reads it but does not declare it"):
-        v.controller
+        _ = v.controller
     assert type(view(_cfg(), registry()["control"]).controller) is EsClfQp   # a typed group: its kind's object

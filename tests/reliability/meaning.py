@@ -375,7 +375,7 @@ WORKSPACE = Meaning(
            "bounds_m": "?rows2", "axis_steps_m": "?list3 >0", "max_poses": "int >=1", "euler": "str choice=rpy|xyz",
            # conditions/columns: names from pipeline.rig.conditions.CONDITIONS / COLUMNS; floor needs a rig floor
            "conditions": "any", "columns": "any", "floor": "bool", "required_wrench": "list6 >=0",
-           "refine": "bool", "refine_levels": "int >=1",
+           "drone_on_deck": "bool", "refine": "bool", "refine_levels": "int >=1",
            "fcl_sample": "int >=0", "seed": "int >=0", "frame_member_m": "num >=0", "meshes": "any",
            "trends_grid_step_m": "num >=0", "threads": "int >=1", "chunk": "int >=1", "mcap_points_max": "int >=0",
            "figure_points_max": "int >=0"},
