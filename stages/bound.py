@@ -13,6 +13,7 @@ import pandas as pd
 from pipeline.control import bound as opt
 from pipeline.control import yardstick
 from pipeline.control.figures import comparison_errors_figure
+from pipeline.control.landed_model import bound_model
 from pipeline.control.metrics import infeasible_reference, ranges
 from pipeline.control.plant import PlatformModel
 from pipeline.control.simulate import Reference, plant_mass
@@ -34,16 +35,15 @@ def run(ctx: StageContext) -> dict:
     missing = [c for c in (*STATE, *DESIRED, *ERROR, "t") if c not in states.columns]
     if missing or "t" not in steps.columns:
         raise DataError(f"{ctx.input('control')}: states/steps tables lack columns {missing or ['t']}; rerun control")
-    landing = ctx.cfg.landing.active()
-    if landing is not None and landing.payload == "rigid":
-        raise ConfigError("landing.payload: the bound's trajectory optimisation carries the landed drone as a point "
-                          "mass only (its NLP has one inertia); run it with landing.payload=point_mass")
+    landing = ctx.cfg.landing.active(rig)    # payload rigid: .loaded, the rig carrying the drone (as the plant's)
+    loaded = landing.loaded if landing is not None else None
     model = PlatformModel(rig)
     traj = Trajectory.from_frame(ctx.read_table("trajectory", "trajectory"))
     home = np.r_[rig.home, rig.home_rpy]
     ref = Reference(traj.t, traj.pose + home, traj.vel, traj.acc).resample(float(control["plant_dt_s"]))
     t = states["t"].to_numpy()
-    mask = infeasible_reference(model, ref, plant_mass(rig.mass, ref.t, landing))[:len(t)]
+    landed = (PlatformModel(loaded), landing.time_s) if loaded is not None and landing is not None else None
+    mask = infeasible_reference(model, ref, plant_mass(rig.mass, ref.t, landing), landed=landed)[:len(t)]
     period = 1.0 / float(control["rate_hz"])
     path, stick = yardstick.load(bcfg.yardstick_file, bcfg.yardstick_trajectory, "bound.yardstick_file")
     scale = yardstick.to_si(stick)
@@ -70,7 +70,7 @@ def run(ctx: StageContext) -> dict:
     log.info("[bound] trajectory optimisation over %.2f–%.2f s (%d periods of %.3g s, IPOPT from %d starts)",
              nodes[0], nodes[-1], n, period, len(starts))
     start = time.perf_counter()
-    nlp = opt.TrackingBound(model, problem, bcfg.ipopt_options(), bcfg.jit_flags())
+    nlp = opt.TrackingBound(bound_model(model, loaded), problem, bcfg.ipopt_options(), bcfg.jit_flags())
     built = time.perf_counter()
     solved = opt.solve_starts(nlp, starts, bcfg.processes)
     solve_s = time.perf_counter() - built

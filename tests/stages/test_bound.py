@@ -82,3 +82,14 @@ def test_unconverged_or_oversized_is_said_not_hidden(run, tmp_path):
 def test_substeps_not_dividing_the_period_is_one_error_line(run):
     line = cli_error(*SHORT, "rig.tension.min=4", "bound.substeps=3", cache_dir=_cache(run))
     assert line.startswith("bound.substeps") and "multiple of the plant step" in line
+
+
+@pytest.mark.slow
+def test_rigid_drone_bound_is_computed_and_replays(tmp_path):
+    """landing.payload=rigid: the NLP carries the loaded rig after the landing (as the plant does), so its optimum
+    replays on the plant within 1 % (it was refused before: one inertia)."""
+    run_in_process(*SHORT, "rig.tension.min=4", "landing.payload=rigid", cache_dir=tmp_path / "cache",
+                   run_dir=tmp_path / "run")
+    m = metrics(tmp_path / "run", "bound")
+    assert m["converged"] and m["sum_sq"] > 0 and abs(m["replay_rel_diff"]) < 0.01
+    assert metrics(tmp_path / "run", "control")["landing_payload"] == "rigid"
