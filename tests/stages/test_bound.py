@@ -45,7 +45,8 @@ def test_bound_is_below_the_controller_and_consistent(run):
 
 def test_artifacts(run):
     table = pd.read_parquet(run / "bound.parquet")
-    assert {"t", "e_yaw", "tau_1", "tau_8"} <= set(table.columns) and len(table) == metrics(run.parent, "bound")["samples"]
+    assert {"t", "e_yaw", "tau_1", "tau_8"} <= set(table.columns)
+    assert len(table) == metrics(run.parent, "bound")["samples"]
     assert table[[f"tau_{i}" for i in range(1, 9)]].min().min() >= 4.0 - 1e-6
     assert (run / "bound.png").stat().st_size > 0
 
