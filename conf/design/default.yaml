@@ -29,7 +29,7 @@ deck_thickness_m: 0.006  # candidates' deck plate (the base rig's material), ASS
 objectives: [worst_case_pct, reference_infeasible_pct]  # optional third: wrench_worst_case_pct (2-30 N share)
 ranges:
   width_m: [0.14, 0.24]          # the rigid drone (landing.drone) needs >= 0.14 m: of Table 3.2 only W2 0.15 inside
-  height_m: [0.04, 0.08]         # the electronics need >= 0.0385 m under a 6 mm deck (no Table 3.2 design inside)
+  height_m: [0.044, 0.08]        # the electronics need >= 0.0435 m under a 6 mm deck (no Table 3.2 design inside)
   attach_offset_frac: [0.0, 1.0] # c from the corner (0) to the edge midpoint (1); D0 0.5, C1 0.25, C2 0.75
 reference:                       # the demanding periodic reference: the trajectory group's motion (Table 4.1)
   rotation_scale: 1.5            #   with roll, pitch, yaw × 1.5 (±15°, ±30°, ±7.5°)

@@ -165,7 +165,7 @@ def test_explicit_family_parts_match_pinocchio():
     assert rig.mass == pytest.approx(ref.mass, rel=1e-12)
     np.testing.assert_allclose(rig.com, ref.lever, atol=1e-12)
     np.testing.assert_allclose(rig.inertia, ref.inertia, atol=1e-12)
-    cfg["platform"]["box"] = [0.1, 0.1, 0.03]   # no room under the deck for the 32.5 mm of electronics
+    cfg["platform"]["box"] = [0.1, 0.1, 0.03]   # no room under the deck for the 37.5 mm of electronics
     with pytest.raises(RigError, match=r"^rig.platform.box: 0.03 m leaves 0.024 m under the 0.006 m deck"):
         rig_from_dict(cfg)
 
