@@ -97,7 +97,7 @@ def parts_of(platform: Mapping[str, Any], width: float, height: float, attach_of
 
 def variant(rig: Rig, **scale: float) -> Rig:
     """A design of the family derived from ``rig`` with some of PARAMS scaled, e.g. ``variant(d0, width=0.5)``."""
-    values = {k: rig.params[k] * scale.get(k, 1.0) for k in PARAMS}
-    return cube_rig(rig.name, **values, mass=rig.mass, cable_diameter=rig.cable_diameter,
+    L, w, h, c = (float(rig.params[k]) * scale.get(k, 1.0) for k in PARAMS)
+    return cube_rig(rig.name, L, w, h, c, mass=rig.mass, cable_diameter=rig.cable_diameter,
                     youngs_modulus=rig.youngs_modulus, tension_min=rig.tension_min, tension_max=rig.tension_max,
                     gravity=rig.gravity)

@@ -83,7 +83,7 @@ def box_inertia(mass: float, size: Sequence[float]) -> np.ndarray:
 def combine(bodies: Sequence[Body]) -> Body:
     """Sum of rigid bodies about the combined CoM (parallel-axis theorem, module docstring)."""
     M = sum(b.mass for b in bodies)
-    c = sum(b.mass * np.asarray(b.com, float) for b in bodies) / M
+    c = np.asarray(sum(b.mass * np.asarray(b.com, float) for b in bodies), dtype=float) / M
     Ic = np.zeros((3, 3))
     for b in bodies:
         d = np.asarray(b.com, float) - c
