@@ -9,10 +9,10 @@ import pytest
 from hydra import compose, initialize_config_dir
 from omegaconf import DictConfig, OmegaConf
 
-from pipeline.engine import config, runner
 from pipeline.control.config import EsClfQp
-from pipeline.errors import ConfigError
+from pipeline.engine import config, runner
 from pipeline.engine.runner import cache_key, plan, registry, resolve, view
+from pipeline.errors import ConfigError
 from tests.helpers import ROOT
 
 DOWNSTREAM_OF_TRAJECTORY = {"trajectory", "control", "bound", "fusion", "identify"}
@@ -29,6 +29,7 @@ CHANGES = [
     ("workspace.fcl_sample=10", {"workspace"}),
     ("workspace.grid=nodes", {"workspace", "design"}),
     ("workspace.frame_member_m=0.03", {"workspace", "design"}),
+    ("workspace.drone_on_deck=true", {"workspace"}),   # the gravity wrench of the map only, not the trajectory's check
     ("workspace.threads=1", set()),          # settings: cannot change an output, key nothing
     ("workspace.chunk=1000", set()),
     ("trajectory.duration_s=8", {"design", "landing"} | DOWNSTREAM_OF_TRAJECTORY),
@@ -40,6 +41,7 @@ CHANGES = [
     ("landing.drone.com_height_m=0.05", {"control", "bound", "design", "landing"}),
     # the experiment's keys share the landing group; control and bound read only the drone's five keys of it
     ("landing.hover.altitude_m=0.5", {"landing"}),
+    # the workspace reads the drone's keys only for workspace.drone_on_deck (reads_if): test below
     ("landing.processes=1", set()),
     ("bound.pad_s=0.3", {"bound"}),
     ("bound.processes=1", set()),
@@ -89,6 +91,13 @@ def test_every_group_has_a_row():
 def test_changing_one_key_recomputes_exactly_its_readers(override, expected):
     before, after = keys(_cfg()), keys(_cfg(override))
     assert {name for name in before if before[name] != after[name]} == expected
+
+
+def test_the_workspace_reads_the_drone_only_when_it_carries_it():
+    on = "workspace.drone_on_deck=true"
+    before, after = keys(_cfg(on)), keys(_cfg(on, "landing.drone.com_height_m=0.05"))
+    assert {name for name in before if before[name] != after[name]} == {"workspace", "control", "bound", "design",
+                                                                         "landing"}
 
 
 @pytest.mark.parametrize("override, expected", [
@@ -151,7 +160,7 @@ def test_a_stage_sees_only_what_keys_it():
     bem = view(_cfg("trajectory=perry_ss6_bem"), resolve(registry(), _cfg("trajectory=perry_ss6_bem"))["trajectory"])
     assert "ship" in bem
     with pytest.raises(ConfigError, match="^controller: stage 'trajectory' reads it but does not declare it"):
-        v.controller
+        _ = v.controller
     assert type(view(_cfg(), registry()["control"]).controller) is EsClfQp   # a typed group: its kind's object
 
 

@@ -45,7 +45,8 @@ def test_bound_is_below_the_controller_and_consistent(run):
 
 def test_artifacts(run):
     table = pd.read_parquet(run / "bound.parquet")
-    assert {"t", "e_yaw", "tau_1", "tau_8"} <= set(table.columns) and len(table) == metrics(run.parent, "bound")["samples"]
+    assert {"t", "e_yaw", "tau_1", "tau_8"} <= set(table.columns)
+    assert len(table) == metrics(run.parent, "bound")["samples"]
     assert table[[f"tau_{i}" for i in range(1, 9)]].min().min() >= 4.0 - 1e-6
     assert (run / "bound.png").stat().st_size > 0
 
@@ -102,3 +103,14 @@ def test_every_compared_controller_beside_the_bound(run):
         e = errors[errors["controller"] == name][[f"e_{c}" for c in ("x", "y", "z", "roll", "pitch", "yaw")]]
         assert r["S"] == pytest.approx(float(np.sum(np.mean(e.to_numpy() ** 2, axis=0) / s ** 2)), rel=1e-9)
         assert r["S_over_S_star"] == pytest.approx(r["S"] / m["sum_sq"], rel=1e-12)
+
+
+@pytest.mark.slow
+def test_rigid_drone_bound_is_computed_and_replays(tmp_path):
+    """landing.payload=rigid: the NLP carries the loaded rig after the landing (as the plant does), so its optimum
+    replays on the plant within 1 % (it was refused before: one inertia)."""
+    run_in_process(*SHORT, "rig.tension.min=4", "landing.payload=rigid", cache_dir=tmp_path / "cache",
+                   run_dir=tmp_path / "run")
+    m = metrics(tmp_path / "run", "bound")
+    assert m["converged"] and m["sum_sq"] > 0 and abs(m["replay_rel_diff"]) < 0.01
+    assert metrics(tmp_path / "run", "control")["landing_payload"] == "rigid"
