@@ -28,7 +28,7 @@ from pipeline.sensing.loadcell_model import noise_grams
 from pipeline.sensing.modes import ESTIMATORS
 from pipeline.sensing.records import twin_table, write_mcap
 from pipeline.sensing.setup import twin_setup
-from pipeline.sensing.twin import TwinResult, simulate_twin
+from pipeline.sensing.twin import TwinResult, simulate_twins
 
 log = logging.getLogger(__name__)
 
@@ -48,16 +48,18 @@ def run(ctx: StageContext) -> dict:
     desired = {src: desired_source(src, ccfg, rig, ts.model, ts.traj.t, ts.ref)
                for src in sorted({r.source for r in plan.values()} | {"model"})}
 
-    def twin(r: ex.Run, seed: int, estimate: bool = True) -> TwinResult:
-        return simulate_twin(rig, ts.model, desired[r.source](r.params.update_hz), cells[r.noise_unit], r.params,
-                             ts.traj.t, ts.ref, ctx.rng(seed), ts.dyn, estimate, ts.fk)
-
-    runs: dict[str, TwinResult] = {}
-    for name in ctx.progress(list(plan), "twin runs"):
-        runs[name] = twin(plan[name], s["seed"], plan[name].estimate)
-        if not runs[name].completed:
+    extra = [(hz, seed) for hz in ("hz1", "hz10") for seed in s["nis_seeds"] if seed != s["seed"]]
+    jobs = [(plan[n], s["seed"]) for n in plan] + [(plan[f"{hz}_loadcell"], seed) for hz, seed in extra]
+    log.info("[fusion] %d twin runs in one batch", len(jobs))
+    batch = simulate_twins(rig, ts.model, [desired[r.source](r.params.update_hz) for r, _ in jobs],
+                           [cells[r.noise_unit] for r, _ in jobs], [r.params for r, _ in jobs], ts.traj.t, ts.ref,
+                           [ctx.rng(seed) for _, seed in jobs], ts.dyn,
+                           [r.estimate or seed != s["seed"] for r, seed in jobs], ts.fk)
+    runs: dict[str, TwinResult] = dict(zip(plan, batch[:len(plan)], strict=True))
+    for name, res in runs.items():
+        if not res.completed:
             log.warning("[fusion] run %s stopped at t = %.3f s (state non-finite or outside the frame)", name,
-                        runs[name].stop_time)
+                        res.stop_time)
     scores = {name: {**ex.score(res, plan[name].params, rig), "desired_source": plan[name].source,
                      "pid_tau_c_factor": plan[name].params.pid.tau_c_factor} for name, res in runs.items()}
     pname = f"hz{float(s['update_hz']):g}_{s['feedback']}"
@@ -66,7 +68,8 @@ def run(ctx: StageContext) -> dict:
                          f"t = {runs[pname].stop_time:.3f} s")
     paper_rmse, paper_nrmse = ex.paper_tracking()
     metrics = ex.summary(scores, s, base, ctx.metrics("trajectory").get("name", ""), paper_rmse, paper_nrmse)
-    by_rate = {hz: {seed: runs[f"{hz}_loadcell"] if seed == s["seed"] else twin(plan[f"{hz}_loadcell"], seed)
+    seeded = dict(zip(extra, batch[len(plan):], strict=True))
+    by_rate = {hz: {seed: runs[f"{hz}_loadcell"] if seed == s["seed"] else seeded[hz, seed]
                     for seed in s["nis_seeds"]} for hz in ("hz1", "hz10")}
     metrics["consistency"] = ex.consistency(by_rate)
     log.info("[fusion] Kalman consistency on the twin (averaged NIS, NEES, whiteness): %s",

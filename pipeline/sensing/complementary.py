@@ -42,9 +42,10 @@ class LowPass:
 
 
 class Complementary:
-    """τ̂ = τ_e + ô with ô low-passed from (load cell − encoder at the sample time), see module docstring."""
+    """τ̂ = τ_e + ô with ô low-passed from (load cell − encoder at the sample time), see module docstring; ``n``
+    channels or an array shape of them (e.g. (runs, cables))."""
 
-    def __init__(self, n: int, crossover_hz: float, sample_dt: float, delay_ticks: int,
+    def __init__(self, n: int | tuple[int, ...], crossover_hz: float, sample_dt: float, delay_ticks: int,
                  offset0: np.ndarray | None = None) -> None:
         if delay_ticks < 0:
             raise ValueError(f"Complementary: delay_ticks must be >= 0, got {delay_ticks}")

@@ -78,6 +78,9 @@ class ElasticFk:
         for _ in range(NEWTON_STEPS):
             x = step(x, lu, k, w)[0]
         self._equilibrium = ca.Function("elastic_equilibrium", [q, lu, k, w], [ca.vertcat(x, step(x, lu, k, w)[1])])
+        sol = self._equilibrium(q, lu, k, w)
+        self._track = ca.Function("elastic_track", [q, lu, k, w], [sol, self._projector(sol[:6], k)])
+        self._tracks: dict[int, ca.Function] = {}
 
     def projector(self, pose: np.ndarray, k: np.ndarray) -> np.ndarray:
         return np.asarray(self._projector(np.asarray(pose, dtype=float), np.asarray(k, dtype=float)))
@@ -87,6 +90,24 @@ class ElasticFk:
         """(q (6,), τ (m,)) of the Newton solve from (p, rpy)."""
         out = np.asarray(self._equilibrium(np.r_[p, rpy], lengths_u, k, wrench)).ravel()
         return out[:6], out[6:]
+
+    def track(self, lengths_u: np.ndarray, k: np.ndarray, wrench: np.ndarray,
+              pose: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """R runs at once, one call (columns): the Newton solve of :meth:`equilibrium` from ``pose`` (6, R) and Π of
+        :meth:`projector` at its result. Returns (q (6, R), τ (m, R), Π (R, m, m), ok (R,)); where the solve did not
+        give a finite pose, q is ``pose``, τ NaN and Π taken at ``pose`` (as :meth:`estimate` keeps the guess)."""
+        R, m = pose.shape[1], self.rig.m
+        if R not in self._tracks:
+            self._tracks[R] = self._track.map(R) if R > 1 else self._track
+        sol, pi = self._tracks[R](pose, lengths_u, k, wrench)
+        sol, pi = np.asarray(sol), np.asarray(pi).reshape(m, R, m).transpose(1, 0, 2)
+        q, tau = sol[:6], sol[6:]
+        ok = np.all(np.isfinite(q), axis=0)
+        if not ok.all():
+            q, tau = np.where(ok, q, pose), np.where(ok, tau, np.nan)
+            for r in np.flatnonzero(~ok):
+                pi[r] = self.projector(pose[:, r], k[:, r])
+        return q, tau, pi, ok
 
     def estimate(self, lengths_u: np.ndarray, k: np.ndarray, wrench: np.ndarray, guess_p: np.ndarray,
                  guess_rpy: np.ndarray, use_fk: bool = True) -> EncoderEstimate:

@@ -22,7 +22,7 @@ tensions (the elastic-equilibrium solve correlates them, :func:`encoder_tension_
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from filterpy.common import Q_discrete_white_noise
@@ -94,10 +94,10 @@ def _process_noise(dt: float, accel_std: float, offset_walk: float) -> np.ndarra
 def joseph_update(x: np.ndarray, P: np.ndarray, y: np.ndarray, H: np.ndarray, R: np.ndarray,
                   S: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """x + K y and the Joseph form (I − K H) P (I − K H)ᵀ + K R Kᵀ with K = P Hᵀ S⁻¹ (filterpy's update, without its
-    log-likelihood)."""
-    K = P @ H.T @ np.linalg.inv(S)
-    I_KH = np.eye(len(x)) - K @ H
-    return x + K @ y, I_KH @ P @ I_KH.T + K @ R @ K.T
+    log-likelihood); every argument may carry leading batch axes (x (..., n), y (..., k), matrices (..., ·, ·))."""
+    K = P @ np.swapaxes(H, -1, -2) @ np.linalg.inv(S)
+    I_KH = np.eye(x.shape[-1]) - K @ H
+    return x + (K @ y[..., None])[..., 0], I_KH @ P @ np.swapaxes(I_KH, -1, -2) + K @ R @ np.swapaxes(K, -1, -2)
 
 
 class PerCableKalman:
@@ -115,6 +115,22 @@ class PerCableKalman:
         self.F = _transition(params.dt)
         self.Q = np.stack([_process_noise(params.dt, float(a), params.offset_walk) for a in params.accel_std])
         self.innovation = np.full(m, np.nan)     # the last step's normalised load-cell innovation y/√S (NaN: none)
+
+    @classmethod
+    def concat(cls, filters: list[PerCableKalman]) -> PerCableKalman:
+        """One filter over the channels of ``filters`` (e.g. the cables of several twin runs), in their order: the
+        same arithmetic per channel. They must share dt and the latency."""
+        first = filters[0].params
+        if any(f.params.dt != first.dt or f.params.latency_s != first.latency_s for f in filters):
+            raise ValueError("PerCableKalman.concat: every filter needs the same dt and latency_s")
+        out = cls.__new__(cls)
+        out.params = replace(first, accel_std=np.concatenate([f.params.accel_std for f in filters]),
+                             encoder_std=np.concatenate([f.params.encoder_std for f in filters]),
+                             loadcell_std=np.concatenate([f.params.loadcell_std for f in filters]))
+        out.h_enc, out.h_lc, out.F = filters[0].h_enc, filters[0].h_lc, filters[0].F
+        for name in ("x", "P", "Q", "innovation"):
+            setattr(out, name, np.concatenate([getattr(f, name) for f in filters]))
+        return out
 
     @property
     def tension(self) -> np.ndarray:
@@ -168,6 +184,9 @@ class JointKalman:
     the encoder is trusted fully in the 6 directions that carry the wrench and the load cells only have
     to pin the m − 6 internal-force directions. Encoder noise: the full covariance ``encoder_cov`` (m,m);
     δ is a random walk of σ = ``length_walk`` (m/√s), starting at ``length_std`` (m).
+
+    :meth:`concat` stacks the filters of several runs (x (R, 3m), P (R, 3m, 3m)); :meth:`step` then takes (R, m)
+    measurements (NaN rows: none) and the arithmetic per run is the one of a single filter.
     """
 
     def __init__(self, params: KalmanParams, tau0: np.ndarray, encoder_cov: np.ndarray, bias_map: np.ndarray,
@@ -178,62 +197,99 @@ class JointKalman:
         eye, Z = np.eye(m), np.zeros((m, m))
         self.F = np.block([[eye, dt * eye, Z], [Z, eye, Z], [Z, Z, eye]])
         qa = np.square(params.accel_std)
-        self.Q = np.zeros((3 * m, 3 * m))
-        self.Q[:m, :m] = np.diag(qa * dt**4 / 4)
-        self.Q[:m, m:2 * m] = self.Q[m:2 * m, :m] = np.diag(qa * dt**3 / 2)
-        self.Q[m:2 * m, m:2 * m] = np.diag(qa * dt**2)
-        self.Q[2 * m:, 2 * m:] = length_walk**2 * dt * eye
+        Q = np.zeros((3 * m, 3 * m))
+        Q[:m, :m] = np.diag(qa * dt**4 / 4)
+        Q[:m, m:2 * m] = Q[m:2 * m, :m] = np.diag(qa * dt**3 / 2)
+        Q[m:2 * m, m:2 * m] = np.diag(qa * dt**2)
+        Q[2 * m:, 2 * m:] = length_walk**2 * dt * eye
         self.H_lc = np.hstack([eye, -params.latency_s * eye, Z])
-        self.R_enc = np.asarray(encoder_cov, dtype=float)
-        self.G = np.asarray(bias_map, dtype=float)
-        delta0 = np.linalg.lstsq(self.G, np.asarray(offset0, dtype=float), rcond=1e-9)[0]
-        self.x = np.r_[tau0, np.zeros(m), delta0]
-        self.innovation = np.full(m, np.nan)     # the last step's whitened load-cell innovation (NaN: none)
+        G = np.asarray(bias_map, dtype=float)
+        delta0 = np.linalg.lstsq(G, np.asarray(offset0, dtype=float), rcond=1e-9)[0]
         s_tau, s_rate, _ = params.initial_std
-        self.P = np.diag(np.r_[np.full(m, s_tau**2), np.full(m, s_rate**2), np.full(m, length_std**2)])
+        P = np.diag(np.r_[np.full(m, s_tau**2), np.full(m, s_rate**2), np.full(m, length_std**2)])
+        self.single = True
+        self.x, self.P, self.Q = np.r_[tau0, np.zeros(m), delta0][None], P[None], Q[None]
+        self.R_enc, self.G = np.asarray(encoder_cov, dtype=float)[None], G[None]
+        self.R_lc = np.diag(np.square(params.loadcell_std))[None]
+        self._innovation = np.full((1, m), np.nan)  # the last step's whitened load-cell innovation (NaN: none)
+
+    @classmethod
+    def concat(cls, filters: list[JointKalman]) -> JointKalman:
+        """The filters of several runs as one batch (shared dt and latency), in their order."""
+        first = filters[0]
+        if any(f.params.dt != first.params.dt or f.params.latency_s != first.params.latency_s for f in filters):
+            raise ValueError("JointKalman.concat: every filter needs the same dt and latency_s")
+        out = cls.__new__(cls)
+        out.params, out.m, out.F, out.H_lc, out.single = first.params, first.m, first.F, first.H_lc, False
+        for name in ("x", "P", "Q", "R_enc", "G", "R_lc", "_innovation"):
+            setattr(out, name, np.concatenate([getattr(f, name) for f in filters]))
+        return out
+
+    def _out(self, v: np.ndarray) -> np.ndarray:
+        return v[0].copy() if self.single else v.copy()
 
     @property
     def tension(self) -> np.ndarray:
-        return self.x[:self.m].copy()
+        return self._out(self.x[:, :self.m])
 
     @property
     def offset(self) -> np.ndarray:
         """Current encoder-tension bias G δ (N)."""
-        return self.G @ self.x[2 * self.m:]
+        return self._out((self.G @ self.x[:, 2 * self.m:, None])[..., 0])
 
     @property
     def tension_std(self) -> np.ndarray:
-        return np.sqrt(np.diag(self.P)[:self.m])
+        return self._out(np.sqrt(np.diagonal(self.P, axis1=1, axis2=2)[:, :self.m]))
 
-    def _update(self, z: np.ndarray, H: np.ndarray, R: np.ndarray) -> tuple[float, int, np.ndarray]:
-        """Update on the finite entries of z; returns (NIS, dof, the whitened innovation L⁻¹ y (NaN where unused),
-        S = L Lᵀ)."""
+    @property
+    def tension_cov(self) -> np.ndarray:
+        """Covariance of τ̂ (m, m), or (R, m, m) for a batch."""
+        return self._out(self.P[:, :self.m, :self.m])
+
+    @property
+    def innovation(self) -> np.ndarray:
+        return self._out(self._innovation)
+
+    def _update(self, z: np.ndarray, H: np.ndarray, R: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Update every run on the finite entries of its z (R, k) with H (R, k, 3m), noise R (R, k, k); returns per
+        run (NIS, dof, the whitened innovation L⁻¹ y with S = L Lᵀ, NaN where unused). The runs whose entries are all
+        finite are updated as one stack, each partly finite one alone on its finite entries."""
         ok = np.isfinite(z)
-        white = np.full(len(z), np.nan)
-        if not ok.any():
-            return 0.0, 0, white
-        Hk, Rk = H[ok], R[np.ix_(ok, ok)]
-        y = z[ok] - Hk @ self.x
-        S = Hk @ self.P @ Hk.T + Rk
-        self.x, self.P = joseph_update(self.x, self.P, y, Hk, Rk, S)
-        white[ok] = np.linalg.solve(np.linalg.cholesky(S), y)
-        return float(y @ np.linalg.solve(S, y)), int(ok.sum()), white
+        nis, dof, white = np.zeros(len(z)), ok.sum(axis=1), np.full(z.shape, np.nan)
+        full = ok.all(axis=1)
+        for rows in [np.flatnonzero(full)] + [np.array([r]) for r in np.flatnonzero(ok.any(axis=1) & ~full)]:
+            if not rows.size:
+                continue
+            sel = ok[rows[0]]
+            Hk, Rk = H[rows][:, sel], R[rows][:, sel][:, :, sel]
+            x, P = self.x[rows], self.P[rows]
+            y = z[rows][:, sel] - (Hk @ x[..., None])[..., 0]
+            S = Hk @ P @ np.swapaxes(Hk, -1, -2) + Rk
+            self.x[rows], self.P[rows] = joseph_update(x, P, y, Hk, Rk, S)
+            white[np.ix_(rows, np.flatnonzero(sel))] = np.linalg.solve(np.linalg.cholesky(S), y[..., None])[..., 0]
+            nis[rows] = (y[:, None, :] @ np.linalg.solve(S, y[..., None]))[:, 0, 0]
+        return nis, dof, white
 
     def step(self, z_enc: np.ndarray | None, z_lc: np.ndarray | None,
-             bias_map: np.ndarray | None = None) -> tuple[np.ndarray, float, int]:
-        """Predict one tick, then fold in the finite measurements (``bias_map`` G at the current pose);
-        returns (τ̂ (m,), NIS, dof)."""
+             bias_map: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray | float, np.ndarray | int]:
+        """Predict one tick, then fold in the finite measurements (``bias_map`` G at the current pose); returns
+        (τ̂ (m,), NIS, dof), for a batch (R, m), (R,), (R,) (NIS NaN where no measurement was used)."""
+        B, m = len(self.x), self.m
         if bias_map is not None:
-            self.G = np.asarray(bias_map, dtype=float)
-        self.x, self.P = self.F @ self.x, self.F @ self.P @ self.F.T + self.Q
-        nis, dof = 0.0, 0
-        self.innovation = np.full(self.m, np.nan)
+            self.G = np.asarray(bias_map, dtype=float).reshape(B, m, m)
+        self.x = (self.F @ self.x[..., None])[..., 0]
+        self.P = self.F @ self.P @ self.F.T + self.Q
+        nis, dof = np.zeros(B), np.zeros(B, dtype=int)
+        self._innovation = np.full((B, m), np.nan)
         if z_enc is not None:
-            H_enc = np.hstack([np.eye(self.m), np.zeros((self.m, self.m)), self.G])
-            n, d, _ = self._update(np.asarray(z_enc, dtype=float), H_enc, self.R_enc)
+            H_enc = np.concatenate([np.broadcast_to(np.eye(m), (B, m, m)), np.zeros((B, m, m)), self.G], axis=2)
+            n, d, _ = self._update(np.asarray(z_enc, dtype=float).reshape(B, m), H_enc, self.R_enc)
             nis, dof = nis + n, dof + d
         if z_lc is not None:
-            n, d, self.innovation = self._update(np.asarray(z_lc, dtype=float), self.H_lc,
-                                                 np.diag(np.square(self.params.loadcell_std)))
+            n, d, self._innovation = self._update(np.asarray(z_lc, dtype=float).reshape(B, m),
+                                                  np.broadcast_to(self.H_lc, (B, m, 3 * m)), self.R_lc)
             nis, dof = nis + n, dof + d
-        return self.tension, (nis if dof else float("nan")), dof
+        nis = np.where(dof > 0, nis, np.nan)
+        if self.single:
+            return self.tension, float(nis[0]), int(dof[0])
+        return self.tension, nis, dof

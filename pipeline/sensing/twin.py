@@ -24,7 +24,9 @@ Discrete part, every control tick (1/``loop_hz``), in the order of Fig. 4.12:
 from __future__ import annotations
 
 import logging
+from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -240,175 +242,245 @@ class _Radio:
         return ready
 
 
+SHARED = ("sim_dt", "loop_hz", "sensor_hz", "latency_s")
+"""TwinParams fields every run of one :func:`simulate_twins` batch shares (the loop's clock, the filters' latency)."""
+
+
 def simulate_twin(rig: Rig, model: PlatformModel, desired: DesiredTensions, loadcells: LoadCellArray,
                   params: TwinParams, t_ref: np.ndarray, ref: np.ndarray, rng: np.random.Generator,
                   dynamics: TwinDynamics | None = None, estimate: bool = True,
                   fk: ElasticFk | None = None) -> TwinResult:
-    """Run the twin over the reference ``ref`` (N,18) = [q_d, q̇_d, q̈_d] (absolute) sampled at ``t_ref``.
+    """One run of :func:`simulate_twins`."""
+    return simulate_twins(rig, model, [desired], [loadcells], [params], t_ref, ref, [rng], dynamics, [estimate], fk)[0]
 
-    ``estimate`` False skips the encoder FK and the filters (their outputs NaN; the random draws are the same, so the
-    loop of a load-cell or oracle feedback run is unchanged): for runs whose estimators nobody reads.
-    ``desired(t, x, ref_t)`` gives the desired tensions at the update instants (desired.py). ``dynamics`` and ``fk``
-    (the rig's compiled tick and elastic kinematics) are built here if not given.
+
+def simulate_twins(rig: Rig, model: PlatformModel, desired: Sequence[DesiredTensions],
+                   loadcells: Sequence[LoadCellArray], params: Sequence[TwinParams], t_ref: np.ndarray,
+                   ref: np.ndarray, rngs: Sequence[np.random.Generator], dynamics: TwinDynamics | None = None,
+                   estimate: Sequence[bool] | None = None, fk: ElasticFk | None = None) -> list[TwinResult]:
+    """Run R = len(params) twins in lockstep over the reference ``ref`` (N,18) = [q_d, q̇_d, q̈_d] (absolute) sampled
+    at ``t_ref``; run r has its own desired-tension source, load cells, parameters and generator (its draws are the
+    ones it would make alone), the runs share :data:`SHARED`. Per tick one compiled plant call, one elastic-FK call
+    and one step of each filter serve all runs (the arithmetic per run is a lone run's).
+
+    ``estimate[r]`` False skips run r's encoder FK and filters (their outputs NaN; the random draws are the same, so
+    the loop of a load-cell or oracle feedback run is unchanged): for runs whose estimators nobody reads.
+    ``desired[r](t, x, ref_t)`` gives the desired tensions at the update instants (desired.py). ``dynamics`` and
+    ``fk`` (the rig's compiled tick and elastic kinematics) are built here if not given.
     """
-    p = params
-    motor, cab = p.motor, p.cable
-    tick = p.tick
-    n_sub = int(round(tick / p.sim_dt))
-    dyn = dynamics or TwinDynamics(rig, model, p.sim_dt, n_sub)
+    P = list(params)
+    R, c, p0 = len(P), rig.m, P[0]
+    for name in SHARED:
+        if any(getattr(p, name) != getattr(p0, name) for p in P):
+            raise ValueError(f"simulate_twins: every run of a batch needs the same {name}")
+    if any(p.pid.derivative_filter_s != p0.pid.derivative_filter_s or p.pid.limit_v != p0.pid.limit_v for p in P):
+        raise ValueError("simulate_twins: every run of a batch needs the same pid.derivative_filter_s and limit_v")
+    est_on = np.ones(R, dtype=bool) if estimate is None else np.asarray(estimate, dtype=bool)
+    tick = p0.tick
+    n_sub = int(round(tick / p0.sim_dt))
+    dyn = dynamics or TwinDynamics(rig, model, p0.sim_dt, n_sub)
     fk = fk or ElasticFk(rig)
-    theta = p.theta()
+    theta = np.column_stack([p.theta() for p in P])
     K = int(np.floor((t_ref[-1] - t_ref[0]) / tick + 1e-9)) + 1
     t = t_ref[0] + tick * np.arange(K)
     R_ref = np.column_stack([np.interp(t, t_ref, ref[:, j]) for j in range(18)])
-    sensor_every = int(round(p.loop_hz / p.sensor_hz))
-    update_every = int(round(p.loop_hz / p.update_hz))
-    lat = p.latency_ticks
+    sensor_every = int(round(p0.loop_hz / p0.sensor_hz))
+    update_every = np.array([int(round(p.loop_hz / p.update_hz)) for p in P])
+    lat = p0.latency_ticks
     mass = rig.mass
+    motors = [p.motor for p in P]
+    E = np.flatnonzero(est_on)                       # the runs whose estimators run
 
     # --- initial state: at the first reference pose, cables pretensioned to the first desired tensions
     x0 = R_ref[0, :12].copy()
-    tau_d = desired(t[0], x0, R_ref[0])
+    tau_d = np.stack([d(t[0], x0, R_ref[0]) for d in desired])
     L0 = cable_lengths(rig, x0[:3], rotation_rpy(x0[3:6]))[0]
-    Lu0 = cable.unstretched_length(L0, tau_d, cab.youngs_modulus, cab.diameter, cab.series_compliance)
-    c = rig.m
-    z = np.r_[x0, np.zeros(2 * c)]
+    Lu0 = np.column_stack([cable.unstretched_length(L0, tau_d[r], p.cable.youngs_modulus, p.cable.diameter,
+                                                    p.cable.series_compliance) for r, p in enumerate(P)])  # (m, R)
+    z = np.tile(np.r_[x0, np.zeros(2 * c)][:, None], (1, R))
     # --- what the estimator believes: homing error on L_u0, a stiffness error per cable
-    Lu0_nominal = Lu0 + p.homing_error_m * rng.standard_normal(c)
-    k_gain = 1.0 + p.stiffness_error * rng.standard_normal(c)
+    Lu0_nominal = np.stack([Lu0[:, r] + p.homing_error_m * g.standard_normal(c) for r, (p, g) in
+                            enumerate(zip(P, rngs, strict=True))])                                  # (R, m)
+    k_gain = np.stack([1.0 + p.stiffness_error * g.standard_normal(c) for p, g in zip(P, rngs, strict=True)])
 
-    def k_hat(lu: np.ndarray) -> np.ndarray:
-        return k_gain * cable.stiffness(lu, cab.youngs_modulus, cab.diameter, cab.series_compliance)
+    def k_hat(r: int, lu: np.ndarray) -> np.ndarray:
+        cab = P[r].cable
+        return k_gain[r] * cable.stiffness(lu, cab.youngs_modulus, cab.diameter, cab.series_compliance)
 
-    def wrench(q: np.ndarray, r: np.ndarray) -> np.ndarray:
-        return np.asarray(model.inverse_dynamics(q, r[6:12], r[12:18], mass)).ravel()
+    def encoder_lengths(r: int) -> np.ndarray:
+        return Lu0_nominal[r] - motors[r].reeled_length(motors[r].encoder_counts(z[12:12 + c, r]))
 
     # --- first reading at rest (the loop starts once the first packet is in)
-    tau_true = dyn.tension(z, Lu0, theta)
-    z_lc0 = loadcells.tension(loadcells.counts(tau_true, rng))
-    lu_enc = Lu0_nominal - motor.reeled_length(motor.encoder_counts(z[12:12 + c]))
-    est = fk.estimate(lu_enc, k_hat(lu_enc), wrench(x0[:6], R_ref[0]), x0[:3], x0[3:6])
-    lc_std = np.sqrt(loadcells.noise_n**2 + loadcells.resolution_n**2 / 12.0)
-    q_cov = encoder_tension_covariance(fk, x0[:6], k_hat(lu_enc), np.full(c, motor.length_per_count**2 / 12.0))
-    enc_cov = q_cov + p.fusion.encoder_model_std_n**2 * np.eye(c)
-    enc_std = np.sqrt(np.diag(enc_cov))
-    kp = KalmanParams(dt=tick, accel_std=motor_accel_std(motor, k_hat(lu_enc), p.fusion.process_voltage_v),
-                      offset_walk=p.fusion.offset_walk_n_per_sqrt_s, encoder_std=enc_std, loadcell_std=lc_std,
-                      latency_s=lat * tick,
-                      initial_std=(float(np.max(lc_std)), 1.0, float(np.max(np.hypot(lc_std, enc_std)))))
-    offset0 = z_lc0 - est.tension               # load cell − encoder: the complementary filter's offset
-    # The Kalman filters measure z_enc = τ + b, so their bias starts at b = z_enc − z_lc = −offset0.
-    kf_cable = PerCableKalman(kp, z_lc0, -offset0)
-
-    def bias_map(q: np.ndarray, lu: np.ndarray) -> np.ndarray:
-        kk = k_hat(lu)
-        return -kk[:, None] * fk.projector(q, kk)
-
-    kf_joint = JointKalman(kp, z_lc0, enc_cov, bias_map(x0[:6], lu_enc), -offset0, p.homing_error_m,
-                           p.fusion.offset_walk_n_per_sqrt_s / float(np.mean(k_hat(lu_enc))))
-    lpf = LowPass(c, lowpass_alpha(p.lowpass_hz, 1.0 / p.sensor_hz))
-    lpf.update(z_lc0)
-    comp = Complementary(c, p.fusion.complementary_hz, 1.0 / p.sensor_hz, lat, offset0)
+    tau_true = dyn.tension(z, Lu0, theta).reshape(c, R).T                                          # (R, m)
+    z_lc0 = np.stack([lc.tension(lc.counts(tau_true[r], g)) for r, (lc, g) in
+                      enumerate(zip(loadcells, rngs, strict=True))])
+    lu_enc = np.stack([encoder_lengths(r) for r in range(R)])
+    w0 = np.asarray(model.inverse_dynamics(x0[:6], R_ref[0, 6:12], R_ref[0, 12:18], mass)).ravel()
+    first = [fk.estimate(lu_enc[r], k_hat(r, lu_enc[r]), w0, x0[:3], x0[3:6]) for r in range(R)]
+    est_pose = np.stack([e.pose for e in first])                                                    # (R, 6)
+    est_ok = np.array([e.ok for e in first])
+    tau_enc = np.stack([e.tension for e in first])
+    offset0 = z_lc0 - tau_enc                  # load cell − encoder: the complementary filter's offset
+    kps, cables, joints, gains = [], [], [], []
+    for r, p in enumerate(P):
+        kk = k_hat(r, lu_enc[r])
+        lc_std = np.sqrt(loadcells[r].noise_n**2 + loadcells[r].resolution_n**2 / 12.0)
+        q_cov = encoder_tension_covariance(fk, x0[:6], kk, np.full(c, motors[r].length_per_count**2 / 12.0))
+        enc_cov = q_cov + p.fusion.encoder_model_std_n**2 * np.eye(c)
+        enc_std = np.sqrt(np.diag(enc_cov))
+        kp = KalmanParams(dt=tick, accel_std=motor_accel_std(motors[r], kk, p.fusion.process_voltage_v),
+                          offset_walk=p.fusion.offset_walk_n_per_sqrt_s, encoder_std=enc_std, loadcell_std=lc_std,
+                          latency_s=lat * tick,
+                          initial_std=(float(np.max(lc_std)), 1.0, float(np.max(np.hypot(lc_std, enc_std)))))
+        kps.append(kp)
+        # The Kalman filters measure z_enc = τ + b, so their bias starts at b = z_enc − z_lc = −offset0.
+        cables.append(PerCableKalman(kp, z_lc0[r], -offset0[r]))
+        G0 = -kk[:, None] * fk.projector(x0[:6], kk)
+        joints.append(JointKalman(kp, z_lc0[r], enc_cov, G0, -offset0[r], p.homing_error_m,
+                                  p.fusion.offset_walk_n_per_sqrt_s / float(np.mean(kk))))
+        gains.append(p.pid_gains(kk * np.diag(fk.projector(x0[:6], kk))))
+    kf_cable = PerCableKalman.concat([cables[r] for r in E]) if E.size else None
+    kf_joint = JointKalman.concat([joints[r] for r in E]) if E.size else None
+    lpf = [LowPass(c, lowpass_alpha(p.lowpass_hz, 1.0 / p.sensor_hz)) for p in P]
+    for r in range(R):
+        lpf[r].update(z_lc0[r])
+    comp = Complementary((E.size, c), p0.fusion.complementary_hz, 1.0 / p0.sensor_hz, lat, offset0[E])
+    if any(p.fusion.complementary_hz != p0.fusion.complementary_hz for p in P):
+        raise ValueError("simulate_twins: every run of a batch needs the same fusion.complementary_hz")
     hold = z_lc0.copy()
-    tau_enc = est.tension.copy()
-    k_self = k_hat(lu_enc) * np.diag(fk.projector(x0[:6], k_hat(lu_enc)))
-    gains = p.pid_gains(k_self)
-    pid = Pid(gains, c, tick)
-    pid.preload(motor.holding_voltage(tau_d))
-    radio = _Radio()
-    d = p.dropouts
-    bus: float | np.ndarray = motor.supply_voltage
+    flat = {f: np.concatenate([np.broadcast_to(np.asarray(getattr(g, f), dtype=float), (c,)) for g in gains])
+            for f in ("kp", "ki", "kd")}
+    pid = Pid(PidGains(flat["kp"], flat["ki"], flat["kd"], p0.pid.derivative_filter_s, p0.pid.limit_v), R * c, tick)
+    pid.preload(np.concatenate([motors[r].holding_voltage(tau_d[r]) for r in range(R)]))
+    radios = [_Radio() for _ in range(R)]
+    bus = np.array([m.supply_voltage for m in motors])
 
-    rec = {name: np.empty((K, c)) for name in ("tension", "desired", "volts", "nis", "dof", *ESTIMATORS)}
-    pose, pose_fk = np.empty((K, 6)), np.empty((K, 6))
-    nis_j, dof_j = np.empty(K), np.zeros(K, dtype=int)
-    cov = {f: np.empty((K, c, c)) for f in ("kalman_per_cable", "kalman_joint")}
-    innov = {f: np.full((K, c), np.nan) for f in ("kalman_per_cable", "kalman_joint")}
-    enc_ok = np.ones(K, dtype=bool)
+    rec = {name: np.full((R, K, c), np.nan) for name in ("tension", "desired", "volts", "nis", *ESTIMATORS)}
+    rec_dof = np.zeros((R, K, c), dtype=int)
+    pose, pose_fk = np.empty((R, K, 6)), np.full((R, K, 6), np.nan)
+    nis_j, dof_j = np.full((R, K), np.nan), np.zeros((R, K), dtype=int)
+    cov = {f: np.full((R, K, c, c), np.nan) for f in ("kalman_per_cable", "kalman_joint")}
+    innov = {f: np.full((R, K, c), np.nan) for f in ("kalman_per_cable", "kalman_joint")}
+    enc_ok = np.ones((R, K), dtype=bool)
     n_samples = (K - 1) // sensor_every + 1
     sample_t = t[::sensor_every][:n_samples]
-    arrival_t = np.full(n_samples, np.nan)
-    samples = np.full((n_samples, c), np.nan)
-    fk_failures = 0
-    completed, stop = True, K
-    if p.feedforward == "kinematic":
-        L_ref = cable_lengths(rig, R_ref[:, :3], rotation_rpy(R_ref[:, 3:6]))
-        v_ff = -np.gradient(L_ref, tick, axis=0) / (motor.roller_radius * motor.speed_per_volt())
-    else:
-        v_ff = np.zeros((K, c))
+    arrival_t = np.full((R, n_samples), np.nan)
+    samples = np.full((R, n_samples, c), np.nan)
+    fk_failures = np.zeros(R, dtype=int)
+    alive, stop = np.ones(R, dtype=bool), np.full(R, K)
+    v_ff = np.zeros((R, K, c))
+    L_ref = cable_lengths(rig, R_ref[:, :3], rotation_rpy(R_ref[:, 3:6]))
+    for r, p in enumerate(P):
+        if p.feedforward == "kinematic":
+            v_ff[r] = -np.gradient(L_ref, tick, axis=0) / (p.motor.roller_radius * p.motor.speed_per_volt())
+    feedback_of = {fb: np.array([p.feedback == fb for p in P]) for fb in FEEDBACKS}
+    # the joint filter's bias map G = −K Π at the current pose estimate (re-evaluated whenever the encoders are read)
+    G = np.array([-k_hat(r, lu_enc[r])[:, None] * fk.projector(est_pose[r], k_hat(r, lu_enc[r])) for r in E.tolist()]
+                 ).reshape(E.size, c, c)
+    wrench_maps: dict[int, Any] = {}
     for k in range(K):
-        # 1. encoders → elastic FK
-        if rng.random() >= d.encoder_loss:
-            lu_enc = Lu0_nominal - motor.reeled_length(motor.encoder_counts(z[12:12 + c]))
-            if estimate:
-                est = fk.estimate(lu_enc, k_hat(lu_enc), wrench(est.pose, R_ref[k]), est.p, est.rpy, use_fk=False)
-                fk_failures += not est.ok
-                if np.all(np.isfinite(est.tension)):
-                    tau_enc = est.tension
-            z_enc = tau_enc if est.ok else None
-        else:
-            enc_ok[k], z_enc = False, None
+        live = np.flatnonzero(alive)
+        # 1. encoders → elastic FK (every estimating run at once)
+        read = np.array([rngs[r].random() >= P[r].dropouts.encoder_loss if alive[r] else False for r in range(R)])
+        enc_ok[:, k] = read | ~alive
+        solve = E[read[E]]
+        if solve.size:
+            for r in solve.tolist():
+                lu_enc[r] = encoder_lengths(r)
+            kk = np.stack([k_hat(r, lu_enc[r]) for r in solve.tolist()])
+            if solve.size not in wrench_maps:
+                wrench_maps[solve.size] = model.inverse_dynamics.map(solve.size)
+            w = np.asarray(wrench_maps[solve.size](est_pose[solve].T, R_ref[k, 6:12, None], R_ref[k, 12:18, None],
+                                                   mass))
+            q, tau_fk, pi, ok = fk.track(lu_enc[solve].T, kk.T, w, est_pose[solve].T)
+            est_pose[solve], est_ok[solve] = q.T, ok
+            fk_failures[solve] += ~ok
+            fine = np.all(np.isfinite(tau_fk), axis=0)
+            tau_enc[solve[fine]] = tau_fk[:, fine].T
+            G[np.searchsorted(E, solve)] = -kk[:, :, None] * pi
+        z_enc = np.where((read & est_ok)[:, None], tau_enc, np.nan)
         # 2. load-cell sample → radio
         if k % sensor_every == 0:
             s = k // sensor_every
-            in_outage = d.outage_s > 0 and d.outage_start_s <= t[k] < d.outage_start_s + d.outage_s
-            if not in_outage and rng.random() >= d.packet_loss:
-                values = loadcells.tension(loadcells.counts(tau_true, rng))
-                values[rng.random(c) < d.nan_prob] = np.nan
-                radio.send(k + lat, s, values)
-        z_lc = None
-        for s, values in radio.receive(k):
-            arrival_t[s], samples[s] = t[k], values
-            z_lc = values
+            for r in live.tolist():
+                d, g = P[r].dropouts, rngs[r]
+                in_outage = d.outage_s > 0 and d.outage_start_s <= t[k] < d.outage_start_s + d.outage_s
+                if not in_outage and g.random() >= d.packet_loss:
+                    values = loadcells[r].tension(loadcells[r].counts(tau_true[r], g))
+                    values[g.random(c) < d.nan_prob] = np.nan
+                    radios[r].send(k + lat, s, values)
+        z_lc = np.full((R, c), np.nan)
+        arrived = np.zeros(R, dtype=bool)
+        for r in live.tolist():
+            for s, values in radios[r].receive(k):
+                arrival_t[r, s], samples[r, s] = t[k], values
+                z_lc[r], arrived[r] = values, True
         # 3. estimators
-        if z_lc is not None:
-            hold = np.where(np.isfinite(z_lc), z_lc, hold)
-            lpf.update(z_lc)
-        if estimate:
-            tau_cf = comp.encoder(tau_enc)
-            if z_lc is not None:
-                comp.loadcell(z_lc)
-            tau_kc, nis, dof = kf_cable.step(z_enc, z_lc)
-            tau_kj, nis_j[k], dof_j[k] = kf_joint.step(z_enc, z_lc, bias_map(est.pose, lu_enc))
-            cov["kalman_per_cable"][k] = np.diag(kf_cable.P[:, 0, 0])
-            cov["kalman_joint"][k] = kf_joint.P[:c, :c]
-            innov["kalman_per_cable"][k], innov["kalman_joint"][k] = kf_cable.innovation, kf_joint.innovation
-        else:
-            tau_cf = tau_kc = tau_kj = nis = tau_enc = np.full(c, np.nan)
-            dof, nis_j[k], dof_j[k] = np.zeros(c, dtype=int), np.nan, 0
-            cov["kalman_per_cable"][k], cov["kalman_joint"][k] = np.nan, np.nan
-        fused = tau_kc if p.fusion.filter == "per_cable" else tau_kj
-        feedback = {"loadcell": lpf.y, "fused": fused, "oracle": tau_true}[p.feedback]
+        for r in np.flatnonzero(arrived).tolist():
+            hold[r] = np.where(np.isfinite(z_lc[r]), z_lc[r], hold[r])
+            lpf[r].update(z_lc[r])
+        fused = np.full((R, c), np.nan)
+        if E.size and kf_cable is not None and kf_joint is not None:
+            rec["encoder"][E, k] = tau_enc[E]
+            rec["complementary"][E, k] = comp.encoder(tau_enc[E])
+            if arrived[E].any():
+                comp.loadcell(z_lc[E])
+            tau_kc, nis, dof = kf_cable.step(z_enc[E].ravel(), z_lc[E].ravel() if arrived[E].any() else None)
+            tau_kj, nis_j[E, k], dof_j[E, k] = kf_joint.step(z_enc[E], z_lc[E] if arrived[E].any() else None, G)
+            rec["kalman_per_cable"][E, k], rec["kalman_joint"][E, k] = tau_kc.reshape(-1, c), tau_kj
+            rec["nis"][E, k], rec_dof[E, k] = nis.reshape(-1, c), dof.reshape(-1, c)
+            P_cable = kf_cable.P[:, 0, 0].reshape(-1, c)
+            cov["kalman_per_cable"][E, k] = P_cable[:, :, None] * np.eye(c)
+            cov["kalman_joint"][E, k] = kf_joint.tension_cov
+            innov["kalman_per_cable"][E, k] = kf_cable.innovation.reshape(-1, c)
+            innov["kalman_joint"][E, k] = kf_joint.innovation
+            pose_fk[E, k] = est_pose[E]
+            fused[E] = np.where(np.array([P[r].fusion.filter == "per_cable" for r in E])[:, None],
+                                rec["kalman_per_cable"][E, k], tau_kj)
+        lp_y = np.stack([f.y for f in lpf])
+        feedback = np.where(feedback_of["loadcell"][:, None], lp_y,
+                            np.where(feedback_of["fused"][:, None], fused, tau_true))
         # 4. desired tensions at the update rate
-        if k % update_every == 0 and k > 0:
-            tau_d = desired(t[k], z[:12], R_ref[k])
-            if p.pid.reset_on_update:
-                pid.reset()
+        if k > 0:
+            for r in live[k % update_every[live] == 0].tolist():
+                tau_d[r] = desired[r](t[k], z[:12, r], R_ref[k])
+                if P[r].pid.reset_on_update:
+                    pid.reset(np.repeat(np.arange(R) == r, c))
         # 5. PID → motors
-        command = pid.step(tau_d - feedback) + v_ff[k]
-        volts = motor.effective_voltage(command, bus)
-        for name, value in (("tension", tau_true), ("desired", tau_d), ("volts", volts), ("nis", nis),
-                            ("dof", dof), ("loadcell", hold), ("lowpass", lpf.y), ("encoder", tau_enc),
-                            ("complementary", tau_cf), ("kalman_per_cable", tau_kc), ("kalman_joint", tau_kj)):
-            rec[name][k] = value
-        pose[k], pose_fk[k] = z[:6], est.pose if estimate else np.nan
+        command = pid.step((tau_d - feedback).ravel()).reshape(R, c) + v_ff[:, k]
+        volts = np.stack([m.effective_voltage(command[r], bus[r]) for r, m in enumerate(motors)])
+        for name, value in (("tension", tau_true), ("desired", tau_d), ("volts", volts), ("loadcell", hold),
+                            ("lowpass", lp_y)):
+            rec[name][live, k] = value[live]
+        pose[live, k] = z[:6, live].T
         if k == K - 1:
             break
-        z, tau_true = dyn.step(z, volts, Lu0, mass, theta)
-        bus = motor.bus_voltage(command, volts, z[12 + c:])
-        pos = z[:3]
-        if (not np.all(np.isfinite(z)) or np.any(pos <= rig.bounds[:, 0]) or np.any(pos >= rig.bounds[:, 1])):
-            completed, stop = False, k + 1
-            log.warning("twin state non-finite or outside the frame at t=%.3f s; run stopped", t[k + 1])
+        z_new, tau_new = dyn.step(z, volts.T, Lu0, mass, theta)
+        z_new, tau_new = z_new.reshape(-1, R), tau_new.reshape(c, R)
+        bus = np.array([m.bus_voltage(command[r], volts[r], z_new[12 + c:, r]) for r, m in enumerate(motors)])
+        pos = z_new[:3]
+        bad = alive & (~np.all(np.isfinite(z_new), axis=0) | np.any(pos <= rig.bounds[:, :1], axis=0)
+                       | np.any(pos >= rig.bounds[:, 1:], axis=0))
+        if bad.any():
+            log.warning("twin state non-finite or outside the frame at t=%.3f s in %d run(s); stopped", t[k + 1],
+                        int(bad.sum()))
+        stop[bad], alive[bad] = k + 1, False
+        z = np.where(alive, z_new, z)
+        tau_true = np.where(alive[:, None], tau_new.T, tau_true)
+        if not alive.any():
             break
-    cut = slice(0, stop)
-    keep = sample_t <= t[stop - 1] - lat * tick + 1e-12      # samples still in flight at the end are not gaps
-    return TwinResult(
-        t=t[cut], tension=rec["tension"][cut], desired=rec["desired"][cut],
-        estimates={name: rec[name][cut] for name in ESTIMATORS}, pose=pose[cut], pose_ref=R_ref[cut, :6],
-        pose_fk=pose_fk[cut], nis=rec["nis"][cut], dof=rec["dof"][cut].astype(int), nis_joint=nis_j[cut],
-        dof_joint=dof_j[cut], volts=rec["volts"][cut], sample_t=sample_t[keep], arrival_t=arrival_t[keep],
-        samples=samples[keep], encoder_ok=enc_ok[cut], fk_failures=fk_failures,
-        qp_failures=int(desired.failures), completed=completed, stop_time=float(t[stop - 1]), gains=gains,
-        loop_delay=p.loop_delay(), accel_std=np.asarray(kp.accel_std, dtype=float),
-        tension_cov={f: v[cut] for f, v in cov.items()}, innovation={f: v[cut] for f, v in innov.items()})
+    out = []
+    for r in range(R):
+        cut = slice(0, stop[r])
+        keep = sample_t <= t[stop[r] - 1] - lat * tick + 1e-12   # samples still in flight at the end are not gaps
+        out.append(TwinResult(
+            t=t[cut], tension=rec["tension"][r, cut], desired=rec["desired"][r, cut],
+            estimates={name: rec[name][r, cut] for name in ESTIMATORS}, pose=pose[r, cut], pose_ref=R_ref[cut, :6],
+            pose_fk=pose_fk[r, cut], nis=rec["nis"][r, cut], dof=rec_dof[r, cut], nis_joint=nis_j[r, cut],
+            dof_joint=dof_j[r, cut], volts=rec["volts"][r, cut], sample_t=sample_t[keep],
+            arrival_t=arrival_t[r, keep], samples=samples[r, keep], encoder_ok=enc_ok[r, cut],
+            fk_failures=int(fk_failures[r]), qp_failures=int(desired[r].failures), completed=bool(stop[r] == K),
+            stop_time=float(t[stop[r] - 1]), gains=gains[r], loop_delay=P[r].loop_delay(),
+            accel_std=np.asarray(kps[r].accel_std, dtype=float),
+            tension_cov={f: v[r, cut] for f, v in cov.items()}, innovation={f: v[r, cut] for f, v in innov.items()}))
+    return out

@@ -7,7 +7,7 @@ from scipy.stats import chi2
 
 from pipeline.sensing import evaluate as ev
 from pipeline.sensing import experiment as ex
-from pipeline.sensing.twin import Dropouts, simulate_twin
+from pipeline.sensing.twin import Dropouts, simulate_twin, simulate_twins
 
 
 @pytest.fixture(scope="module")
@@ -113,3 +113,28 @@ def test_a_run_without_estimators_runs_the_same_loop(rig, model, profile, loadce
     np.testing.assert_array_equal(lean.tension, full.tension)
     np.testing.assert_array_equal(lean.pose, full.pose)
     assert np.isnan(lean.estimates["kalman_per_cable"]).all() and np.isnan(lean.pose_fk).all()
+
+
+def test_a_lockstep_batch_gives_each_run_its_lone_result(rig, model, profile, loadcells, params, reference, dynamics):
+    """simulate_twins runs differing in update rate, feedback, feed-forward, PID reset, estimators, drop-outs and seed
+    side by side; each must equal the same run made alone, bit for bit (its own draws, its own arithmetic)."""
+    t, ref = reference
+    faults = Dropouts(packet_loss=0.2, nan_prob=0.2, encoder_loss=0.2, outage_start_s=0.5, outage_s=0.3)
+    runs = [(params, True, 5), (replace(params, update_hz=1.0, feedback="fused"), True, 6),
+            (replace(params, feedback="oracle", feedforward="none"), False, 7),
+            (replace(params, dropouts=faults, pid=replace(params.pid, reset_on_update=True)), True, 8)]
+    batch = simulate_twins(rig, model, [profile] * len(runs), [loadcells] * len(runs), [p for p, _, _ in runs], t, ref,
+                           [np.random.default_rng(seed) for *_, seed in runs], dynamics, [e for _, e, _ in runs])
+    for (p, est, seed), got in zip(runs, batch, strict=True):
+        alone = simulate_twin(rig, model, profile, loadcells, p, t, ref, np.random.default_rng(seed), dynamics, est)
+        for field in ("tension", "pose", "volts", "nis", "nis_joint", "pose_fk", "samples", "dof"):
+            np.testing.assert_array_equal(getattr(got, field), getattr(alone, field), err_msg=field)
+        for name in alone.estimates:
+            np.testing.assert_array_equal(got.estimates[name], alone.estimates[name], err_msg=name)
+        for name in alone.tension_cov:
+            np.testing.assert_array_equal(got.tension_cov[name], alone.tension_cov[name], err_msg=name)
+            np.testing.assert_array_equal(got.innovation[name], alone.innovation[name], err_msg=name)
+    assert np.isnan(batch[2].estimates["kalman_joint"]).all() and batch[3].encoder_ok.mean() < 0.9
+    with pytest.raises(ValueError, match="latency_s"):
+        simulate_twins(rig, model, [profile] * 2, [loadcells] * 2, [params, replace(params, latency_s=0.05)], t, ref,
+                       [np.random.default_rng(0)] * 2, dynamics)
