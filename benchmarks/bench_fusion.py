@@ -48,14 +48,12 @@ def main() -> bool:
     model = PlatformModel(rig)
     traj = from_params(compose_group("trajectory", "periodic"))
     ref = np.hstack([traj.pose + np.r_[rig.home, rig.home_rpy], traj.vel, traj.acc])
-    s = compose_group("sensors", "hardware")
+    s = compose_typed("sensors", "hardware")
     ccfg = compose_typed("controller", "es_clf_qp")
-    base = twin_params(s, rig_cfg["cable"])
-    unit = s["loadcell"]["noise_unit"]
-    cells = {u: LoadCellArray(*TABLE_4_5, noise_grams(s["loadcell"]["noise_sigma"], u)) for u in ("kgf", "N")}
-    plan = ex.plan(base, s)
-    jobs = [(r, s["seed"]) for r in plan.values()]
-    jobs += [(plan[f"{hz}_loadcell"], seed) for hz in ("hz1", "hz10") for seed in s["nis_seeds"] if seed != s["seed"]]
+    base = twin_params(s.as_dict(), rig_cfg["cable"])
+    unit = s.loadcell.noise_unit
+    cells = {u: LoadCellArray(*TABLE_4_5, noise_grams(s.loadcell.noise_sigma, u)) for u in ("kgf", "N")}
+    jobs = [(r, seed) for _, r, seed in ex.batch(ex.plan(base, s), s)]
     sources = {src: desired_source(src, ccfg, rig, model, traj.t, ref) for src in ("model", "twin")}
     dyn = TwinDynamics(rig, model, base.sim_dt, int(round(base.tick / base.sim_dt)))
     fk = ElasticFk(rig)
@@ -63,7 +61,7 @@ def main() -> bool:
     def args():                   # fresh desired sources (the twin source's controllers keep state) and generators
         return ([sources[r.source](r.params.update_hz) for r, _ in jobs], [cells[r.noise_unit] for r, _ in jobs],
                 [r.params for r, _ in jobs], [np.random.default_rng(seed) for _, seed in jobs],
-                [r.estimate or seed != s["seed"] for r, seed in jobs])
+                [r.estimate for r, _ in jobs])
 
     des, lcs, params, rngs, est = args()
     start = time.process_time()

@@ -20,6 +20,7 @@ import numpy as np
 from pipeline.report.paper import paper_rows, paper_value
 from pipeline.rig.geometry import Rig
 from pipeline.sensing import evaluate as ev
+from pipeline.sensing.config import Schema as Sensors
 from pipeline.sensing.modes import ESTIMATORS
 from pipeline.sensing.twin import TwinParams, TwinResult
 
@@ -45,29 +46,48 @@ def other_unit(unit: str) -> str:
     return "N" if unit == "kgf" else "kgf"
 
 
-def plan(base: TwinParams, s: Mapping[str, Any]) -> dict[str, Run]:
-    """Every run of the experiment for the ``sensors`` config ``s`` (a plain dict) and its twin ``base``."""
-    unit = s["loadcell"]["noise_unit"]
-    primary = (float(s["update_hz"]), s["feedback"])
-    runs = {f"hz{hz:g}_{fb}": Run(replace(base, update_hz=hz, feedback=fb), s["desired_source"], unit)
+def plan(base: TwinParams, s: Sensors) -> dict[str, Run]:
+    """Every run of the experiment for the ``sensors`` config ``s`` and its twin ``base``."""
+    unit, source = s.loadcell.noise_unit, s.desired_source
+    primary = (float(s.update_hz), s.feedback)
+    runs = {f"hz{hz:g}_{fb}": Run(replace(base, update_hz=hz, feedback=fb), source, unit)
             for hz, fb in (*COMPARE, primary)}
-    if not s["ablation"]:
+    if not s.ablation:
         return runs
-    for r in s["regimes"]:
+    for r in s.regimes:
         for hz, fb in REGIME_RUNS:
-            runs[f"{r['name']}_hz{hz:g}_{fb}"] = Run(
-                replace(base, update_hz=hz, feedback=fb, pid=replace(base.pid, tau_c_factor=r["tau_c_factor"])),
-                r["desired_source"], unit, estimate=fb == "fused")
+            runs[f"{r.name}_hz{hz:g}_{fb}"] = Run(
+                replace(base, update_hz=hz, feedback=fb, pid=replace(base.pid, tau_c_factor=r.tau_c_factor)),
+                r.desired_source, unit, estimate=fb == "fused")
     for hz in (1.0, 10.0):
         runs[f"hz{hz:g}_loadcell_no_feedforward"] = Run(replace(base, update_hz=hz, feedback="loadcell",
-                                                                feedforward="none"), s["desired_source"], unit, False)
+                                                                feedforward="none"), source, unit, False)
         runs[f"hz{hz:g}_loadcell_reset"] = Run(replace(base, update_hz=hz, feedback="loadcell",
-                                                       pid=replace(base.pid, reset_on_update=True)),
-                                               s["desired_source"], unit, False)
+                                                       pid=replace(base.pid, reset_on_update=True)), source, unit,
+                                               False)
     other = other_unit(unit)
-    runs[f"hz10_loadcell_noise_{other}"] = Run(replace(base, update_hz=10.0, feedback="loadcell"),
-                                               s["desired_source"], other)
+    runs[f"hz10_loadcell_noise_{other}"] = Run(replace(base, update_hz=10.0, feedback="loadcell"), source, other)
     return runs
+
+
+def batch(runs: Mapping[str, Run], s: Sensors) -> list[tuple[str, Run, int]]:
+    """The stage's twin runs as (name, run, noise seed): every planned run on ``sensors.seed``, then the seed's two
+    load-cell tests on each other seed of ``sensors.nis_seeds`` for the consistency tests (``hz1_loadcell_seed<n>``,
+    ``hz10_loadcell_seed<n>``; their estimators run)."""
+    extra = [(f"{hz}_loadcell_seed{seed}", replace(runs[f"{hz}_loadcell"], estimate=True), seed)
+             for hz in ("hz1", "hz10") for seed in s.nis_seeds if seed != s.seed]
+    return [(name, run, s.seed) for name, run in runs.items()] + extra
+
+
+def by_rate(results: Mapping[str, TwinResult], s: Sensors) -> dict[str, dict[int, TwinResult]]:
+    """The seed's two load-cell tests per rate and noise seed of ``sensors.nis_seeds`` (from :func:`batch`'s runs)."""
+    return {hz: {seed: results[f"{hz}_loadcell" if seed == s.seed else f"{hz}_loadcell_seed{seed}"]
+                 for seed in s.nis_seeds} for hz in ("hz1", "hz10")}
+
+
+def run_name(s: Sensors) -> str:
+    """The configured run's name, ``hz<update_hz>_<feedback>``."""
+    return f"hz{float(s.update_hz):g}_{s.feedback}"
 
 
 def fused_name(params: TwinParams) -> str:
@@ -135,7 +155,7 @@ def mechanism(scores: Mapping[str, Mapping[str, Any]], prefix: str) -> dict[str,
             "oracle_reduction_pct": reduction(track["hz10_loadcell"], track["hz10_oracle"])}
 
 
-def summary(scores: Mapping[str, dict[str, Any]], s: Mapping[str, Any], base: TwinParams, trajectory: str,
+def summary(scores: Mapping[str, dict[str, Any]], s: Sensors, base: TwinParams, trajectory: str,
             paper_rmse: Mapping[float, Mapping[str, float]], paper_nrmse: Mapping[float, Mapping[str, float]],
             ) -> dict[str, Any]:
     """metrics.json of the stage: the configured run at the top level, the seed's findings checked, every run.
@@ -143,13 +163,13 @@ def summary(scores: Mapping[str, dict[str, Any]], s: Mapping[str, Any], base: Tw
     ``paper_rmse`` / ``paper_nrmse``: the seed's measured tracking RMSE (N) / NRMSE (%) per update rate and cable
     group (§4.2.4, from data/paper/fusion.csv).
     """
-    pname = f"hz{float(s['update_hz']):g}_{s['feedback']}"
+    pname = run_name(s)
     mech = mechanism(scores, "")
     order, track = mech["ratio_10hz_over_1hz"], mech["tracking_rmse_n"]
     kal = {f"hz{hz:g}": scores[f"hz{hz:g}_loadcell"]["kalman_over_best_single"] for hz in (1.0, 10.0)}
     metrics: dict[str, Any] = {
-        **scores[pname], "trajectory": trajectory, "desired_source": s["desired_source"],
-        "fusion_filter": base.fusion.filter, "noise_unit": s["loadcell"]["noise_unit"],
+        **scores[pname], "trajectory": trajectory, "desired_source": s.desired_source,
+        "fusion_filter": base.fusion.filter, "noise_unit": s.loadcell.noise_unit,
         "paper_finding_10hz_worse": {"ratio_10hz_over_1hz": order, "reproduced": mech["10hz_worse"],
                                      "paper_ratio": ratio(paper_rmse[10.0], paper_rmse[1.0])},
         "raw_vs_fused_10hz": {"raw_tracking_rmse_n": track["hz10_loadcell"],
@@ -167,12 +187,12 @@ def summary(scores: Mapping[str, dict[str, Any]], s: Mapping[str, Any], base: Tw
                           "met": bool(all(v is not None and v <= KALMAN_TARGET for v in kal.values()))},
         "runs": scores,
     }
-    if s["ablation"]:
-        metrics["mechanism"] = {"configured": {"desired_source": s["desired_source"],
+    if s.ablation:
+        metrics["mechanism"] = {"configured": {"desired_source": s.desired_source,
                                                "tau_c_factor": base.pid.tau_c_factor, **mech},
-                                **{r["name"]: {"desired_source": r["desired_source"], "tau_c_factor": r["tau_c_factor"],
-                                               **mechanism(scores, f"{r['name']}_")} for r in s["regimes"]}}
-        unit, other = s["loadcell"]["noise_unit"], other_unit(s["loadcell"]["noise_unit"])
+                                **{r.name: {"desired_source": r.desired_source, "tau_c_factor": r.tau_c_factor,
+                                            **mechanism(scores, f"{r.name}_")} for r in s.regimes}}
+        unit, other = s.loadcell.noise_unit, other_unit(s.loadcell.noise_unit)
         metrics["noise_unit_consequence"] = {
             u: {k: scores[n]["tension_rmse_n"][k] for k in ("loadcell", "kalman")}
             for u, n in ((unit, "hz10_loadcell"), (other, f"hz10_loadcell_noise_{other}"))}

@@ -24,7 +24,12 @@ from typing import Any
 import numpy as np
 from omegaconf import OmegaConf
 
+from pipeline.engine.keys import walk
+from pipeline.sensing.config import Schema as Sensors
+from pipeline.sensing.config import with_values
 from pipeline.sensing.evaluate import HARDWARE_KEYS
+from pipeline.sensing.params import twin_params
+from pipeline.sensing.twin import TwinParams
 
 log = logging.getLogger(__name__)
 WITHIN = 0.20
@@ -52,6 +57,26 @@ class Range:
 
     def unit(self, value: float) -> float:
         return (value - self.low) / (self.high - self.low)
+
+
+def ranges_of(sensors: Sensors) -> list[Range]:
+    """The fit box of ``sensors.uncertain``."""
+    return [Range(u.key, float(u.low), float(u.high), float(u.step)) for u in sensors.uncertain]
+
+
+def values_of(sensors: Sensors, ranges: Sequence[Range]) -> dict[str, float]:
+    """The configured value of each range's key (the fit's first trial)."""
+    plain = sensors.as_dict()
+    return {r.key: float(walk(plain, r.key)) for r in ranges}
+
+
+def trial(sensors: Sensors, values: Mapping[str, float], update_hz: float,
+          rig_cable: Mapping[str, Any]) -> tuple[TwinParams, tuple[float, float]]:
+    """The twin of ``sensors`` with the dotted keys of ``values`` set, at ``update_hz``, and its motion scales
+    (translation, rotation)."""
+    full = {**with_values(sensors.as_dict(), dict(values)), "update_hz": update_hz}
+    scale = full["motion_scale"]
+    return twin_params(full, rig_cable), (float(scale["translation"]), float(scale["rotation"]))
 
 
 def objective(ours: np.ndarray, paper: np.ndarray) -> np.ndarray:
