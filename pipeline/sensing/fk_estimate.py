@@ -79,7 +79,7 @@ class ElasticFk:
             x = step(x, lu, k, w)[0]
         self._equilibrium = ca.Function("elastic_equilibrium", [q, lu, k, w], [ca.vertcat(x, step(x, lu, k, w)[1])])
         sol = self._equilibrium(q, lu, k, w)
-        self._track = ca.Function("elastic_track", [q, lu, k, w], [sol, self._projector(sol[:6], k)])
+        self._track = ca.Function("elastic_track", [q, lu, k, w], [sol, self._projector(sol[:6], k)], {"cse": True})
         self._tracks: dict[int, ca.Function] = {}
 
     def projector(self, pose: np.ndarray, k: np.ndarray) -> np.ndarray:

@@ -246,6 +246,14 @@ SHARED = ("sim_dt", "loop_hz", "sensor_hz", "latency_s")
 """TwinParams fields every run of one :func:`simulate_twins` batch shares (the loop's clock, the filters' latency)."""
 
 
+def _groups(items: Sequence[Any]) -> list[tuple[Any, np.ndarray]]:
+    """The distinct items (equal dataclasses) with the indices that hold each."""
+    out: dict[Any, list[int]] = {}
+    for i, item in enumerate(items):
+        out.setdefault(item, []).append(i)
+    return [(item, np.array(rows)) for item, rows in out.items()]
+
+
 def simulate_twin(rig: Rig, model: PlatformModel, desired: DesiredTensions, loadcells: LoadCellArray,
                   params: TwinParams, t_ref: np.ndarray, ref: np.ndarray, rng: np.random.Generator,
                   dynamics: TwinDynamics | None = None, estimate: bool = True,
@@ -303,12 +311,29 @@ def simulate_twins(rig: Rig, model: PlatformModel, desired: Sequence[DesiredTens
                             enumerate(zip(P, rngs, strict=True))])                                  # (R, m)
     k_gain = np.stack([1.0 + p.stiffness_error * g.standard_normal(c) for p, g in zip(P, rngs, strict=True)])
 
+    by_motor, by_cable = _groups(motors), _groups([p.cable for p in P])
+
     def k_hat(r: int, lu: np.ndarray) -> np.ndarray:
         cab = P[r].cable
         return k_gain[r] * cable.stiffness(lu, cab.youngs_modulus, cab.diameter, cab.series_compliance)
 
+    def k_hats(runs: np.ndarray) -> np.ndarray:
+        """k_hat of ``runs`` (n,) at their encoder lengths, one call per cable model: (n, m)."""
+        out = np.empty((len(runs), c))
+        for cab, rows in by_cable:
+            at = np.isin(runs, rows)
+            out[at] = k_gain[runs[at]] * cable.stiffness(lu_enc[runs[at]], cab.youngs_modulus, cab.diameter,
+                                                         cab.series_compliance)
+        return out
+
     def encoder_lengths(r: int) -> np.ndarray:
         return Lu0_nominal[r] - motors[r].reeled_length(motors[r].encoder_counts(z[12:12 + c, r]))
+
+    def read_encoders(runs: np.ndarray) -> None:
+        """lu_enc of ``runs`` from their winch angles, one call per motor model."""
+        for m, rows in by_motor:
+            at = runs[np.isin(runs, rows)]
+            lu_enc[at] = Lu0_nominal[at] - m.reeled_length(m.encoder_counts(z[12:12 + c, at].T))
 
     # --- first reading at rest (the loop starts once the first packet is in)
     tau_true = dyn.tension(z, Lu0, theta).reshape(c, R).T                                          # (R, m)
@@ -353,7 +378,7 @@ def simulate_twins(rig: Rig, model: PlatformModel, desired: Sequence[DesiredTens
     pid = Pid(PidGains(flat["kp"], flat["ki"], flat["kd"], p0.pid.derivative_filter_s, p0.pid.limit_v), R * c, tick)
     pid.preload(np.concatenate([motors[r].holding_voltage(tau_d[r]) for r in range(R)]))
     radios = [_Radio() for _ in range(R)]
-    bus = np.array([m.supply_voltage for m in motors])
+    bus = np.array([m.supply_voltage for m in motors], dtype=float)
 
     rec = {name: np.full((R, K, c), np.nan) for name in ("tension", "desired", "volts", "nis", *ESTIMATORS)}
     rec_dof = np.zeros((R, K, c), dtype=int)
@@ -385,9 +410,8 @@ def simulate_twins(rig: Rig, model: PlatformModel, desired: Sequence[DesiredTens
         enc_ok[:, k] = read | ~alive
         solve = E[read[E]]
         if solve.size:
-            for r in solve.tolist():
-                lu_enc[r] = encoder_lengths(r)
-            kk = np.stack([k_hat(r, lu_enc[r]) for r in solve.tolist()])
+            read_encoders(solve)
+            kk = k_hats(solve)
             if solve.size not in wrench_maps:
                 wrench_maps[solve.size] = model.inverse_dynamics.map(solve.size)
             w = np.asarray(wrench_maps[solve.size](est_pose[solve].T, R_ref[k, 6:12, None], R_ref[k, 12:18, None],
@@ -411,7 +435,7 @@ def simulate_twins(rig: Rig, model: PlatformModel, desired: Sequence[DesiredTens
                     radios[r].send(k + lat, s, values)
         z_lc = np.full((R, c), np.nan)
         arrived = np.zeros(R, dtype=bool)
-        for r in live.tolist():
+        for r in live.tolist() if k >= lat and (k - lat) % sensor_every == 0 else ():   # a packet's arrival tick
             for s, values in radios[r].receive(k):
                 arrival_t[r, s], samples[r, s] = t[k], values
                 z_lc[r], arrived[r] = values, True
@@ -448,7 +472,9 @@ def simulate_twins(rig: Rig, model: PlatformModel, desired: Sequence[DesiredTens
                     pid.reset(np.repeat(np.arange(R) == r, c))
         # 5. PID → motors
         command = pid.step((tau_d - feedback).ravel()).reshape(R, c) + v_ff[:, k]
-        volts = np.stack([m.effective_voltage(command[r], bus[r]) for r, m in enumerate(motors)])
+        volts = np.empty((R, c))
+        for m, rows in by_motor:
+            volts[rows] = m.effective_voltage(command[rows], bus[rows, None])
         for name, value in (("tension", tau_true), ("desired", tau_d), ("volts", volts), ("loadcell", hold),
                             ("lowpass", lp_y)):
             rec[name][live, k] = value[live]
@@ -457,7 +483,8 @@ def simulate_twins(rig: Rig, model: PlatformModel, desired: Sequence[DesiredTens
             break
         z_new, tau_new = dyn.step(z, volts.T, Lu0, mass, theta)
         z_new, tau_new = z_new.reshape(-1, R), tau_new.reshape(c, R)
-        bus = np.array([m.bus_voltage(command[r], volts[r], z_new[12 + c:, r]) for r, m in enumerate(motors)])
+        for m, rows in by_motor:
+            bus[rows] = m.bus_voltage(command[rows], volts[rows], z_new[12 + c:, rows].T)
         pos = z_new[:3]
         bad = alive & (~np.all(np.isfinite(z_new), axis=0) | np.any(pos <= rig.bounds[:, :1], axis=0)
                        | np.any(pos >= rig.bounds[:, 1:], axis=0))
