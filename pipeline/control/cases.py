@@ -8,25 +8,35 @@ largest excess, the commanded tensions' total variation Σ_k Σ_i |τ_i(k+1) −
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
+import pandas as pd
+from matplotlib.figure import Figure
 
-from pipeline.control import config
+from pipeline.control import actuator, config, yardstick
 from pipeline.control.base import pose_error
 from pipeline.control.factory import make_controller
+from pipeline.control.figures import step_response_figure
+from pipeline.control.lag_model import LagModel
 from pipeline.control.landing import Landing
+from pipeline.control.mpc import Mpc
 from pipeline.control.plant import Plant, PlatformModel
+from pipeline.control.plant_config import PlantConfig
 from pipeline.control.simulate import Reference, SimResult, simulate
 from pipeline.control.twin_loop import RigFeedback
 from pipeline.errors import ConfigError
+from pipeline.motion.names import ERROR_COLS
 from pipeline.rig.geometry import Rig
 from pipeline.sensing.dynamics import TwinDynamics
 from pipeline.sensing.hardware import PlantRun, run_plant
 from pipeline.sensing.loadcell_model import LoadCellArray
+from pipeline.sensing.setup import TwinPlant
 from pipeline.sensing.twin import TwinParams
 
+SPEED_BOUND_GRID_S = 0.05
+"""The grid of the motor-speed bound (actuator.speed_bound): S* 0.00832 at 0.05 s, 0.00834 at 0.1 s on periodic."""
 DOFS = ("surge_m", "sway_m", "heave_m", "roll_deg", "pitch_deg", "yaw_deg")
 
 
@@ -72,10 +82,14 @@ def ideal_case(sim: SimResult, ref: Reference, rig: Rig, stick: np.ndarray, para
 
 def twin_case(rig: Rig, model: PlatformModel, dyn: TwinDynamics, twin: TwinParams, loadcells: LoadCellArray,
               params: config.Controller, hz: float, source: str, preview_s: float, ref: Reference,
-              landing: Landing | None, stick: np.ndarray, rng: np.random.Generator) -> tuple[dict, PlantRun]:
+              landing: Landing | None, stick: np.ndarray, rng: np.random.Generator,
+              lag: LagModel | None = None) -> tuple[dict, PlantRun]:
     """One controller on the twin at interface rate ``hz`` (pipeline/control/twin_loop.py), the drone landing
-    unannounced as a point mass at landing.time_s; its scores and the run."""
-    controller = make_controller(at_rate(params, hz), rig, model)
+    unannounced as a point mass at landing.time_s; its scores and the run. ``lag``: an MPC predicts through this
+    actuator model (pipeline/control/lag_model.py)."""
+    at = at_rate(params, hz)
+    controller = Mpc(model, at, actuator=lag) if lag is not None and isinstance(at, config.Mpc) else \
+        make_controller(at, rig, model)
     controller.reset()
     controller.preview(ref)
     feedback = RigFeedback(controller, model, twin, ref, source, preview_s)
@@ -89,7 +103,7 @@ def twin_case(rig: Rig, model: PlatformModel, dyn: TwinDynamics, twin: TwinParam
     est_rmse = np.sqrt(np.mean(pose_error(est, np.zeros_like(est)) ** 2, axis=0))
     est_rmse[3:] = np.rad2deg(est_rmse[3:])
     out = {"controller": params.name, "plant": "twin", "interface_hz": hz, "state_source": source,
-           "preview_s": preview_s,
+           "preview_s": preview_s, "actuator_model": lag is not None,
            **scores(err, stick, res.tension[0], cmd, rig.tension_min, rig.tension_max, np.array(feedback.solve_us),
                     int(np.sum(~np.array(feedback.ok))), bool(res.completed[0])),
            "state_estimate_rmse": dict(zip(DOFS, map(float, est_rmse), strict=True))}
@@ -112,24 +126,103 @@ def ideal_cases(compare: dict[str, config.Controller], own: config.Controller, o
 
 def twin_cases(compare: dict[str, config.Controller], rates: list[float], source: str, previews: list[float],
                rig: Rig, model: PlatformModel, dyn: TwinDynamics, twin: TwinParams, loadcells: LoadCellArray,
-               ref: Reference, landing: Landing | None, stick: np.ndarray,
-               rng: Callable[[], np.random.Generator]) -> tuple[list[dict], dict[str, tuple[np.ndarray, np.ndarray]]]:
-    """Every compared controller on the twin at every interface rate, without and with each preview; a controller
-    that cannot be built at a rate (e.g. the MPC's DARE at 1 Hz) gets a case with its ``error`` instead of scores.
-    ``rng()`` gives each case the same noise draws."""
+               ref: Reference, landing: Landing | None, stick: np.ndarray, rng: Callable[[], np.random.Generator],
+               lag: LagModel | None = None) -> tuple[list[dict], dict[str, tuple[np.ndarray, np.ndarray]]]:
+    """Every compared controller on the twin at every interface rate, without and with each preview, and an MPC
+    also predicting through the actuator model ``lag`` (label "… actuators"; no preview: it models the delay); a
+    controller that cannot be built at a rate (e.g. the MPC's DARE at 1 Hz) gets a case with its ``error`` instead
+    of scores. ``rng()`` gives each case the same noise draws."""
     out, traces = [], {}
     for name, params in compare.items():
         for hz in rates:
-            for preview in previews:
-                label = f"{name} twin {hz:g} Hz" + (f" preview {preview:.3g} s" if preview > 0 else "")
+            runs: list[tuple[float, LagModel | None]] = [(p, None) for p in previews]
+            runs += [(0.0, lag)] if lag is not None and isinstance(params, config.Mpc) else []
+            for preview, model_lag in runs:
+                label = (f"{name} twin {hz:g} Hz" + (f" preview {preview:.3g} s" if preview > 0 else "")
+                         + (" actuators" if model_lag is not None else ""))
                 try:
                     case, res = twin_case(rig, model, dyn, twin, loadcells, params, hz, source, preview, ref,
-                                          landing, stick, rng())
+                                          landing, stick, rng(), model_lag)
                 except (ConfigError, np.linalg.LinAlgError) as exc:
                     out.append({"case": label, "controller": params.name, "plant": "twin", "interface_hz": hz,
-                                "state_source": source, "preview_s": preview,
+                                "state_source": source, "preview_s": preview, "actuator_model": model_lag is not None,
                                 "error": f"cannot be built at {hz:g} Hz: {str(exc).splitlines()[0]}"})
                     continue
                 out.append({**case, "case": label})
                 traces[label] = (res.t, pose_error(res.pose[0], res.pose_ref))
     return out, traces
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """The comparison's top-level metrics (beside the run's own), its cases, their error traces (label -> (t, err))
+    and figures (name, figure, caption)."""
+
+    metrics: dict[str, Any]
+    cases: list[dict]
+    traces: dict[str, tuple[np.ndarray, np.ndarray]]
+    figures: list[tuple[str, Figure, str]]
+
+
+def twin_study(pcfg: PlantConfig, plant: TwinPlant, model: PlatformModel, ref: Reference, landing: Landing | None,
+               stick: np.ndarray, sensors: str, seed: int, rng: Callable[[], np.random.Generator]) -> Comparison:
+    """plant=twin: the actuator model from the twin's step responses (metrics, figure), then every compared
+    controller on the twin (:func:`twin_cases`); ``sensors`` the sensors option's name, ``seed`` its seed."""
+    rig, twin = model.rig, plant.base
+    test = actuator.step_test(rig, model, plant.dyn, twin, plant.loadcells, pcfg.step_amplitude_n,
+                              pcfg.step_duration_s, seed)
+    act = actuator.identify(test)
+    lag = actuator.lag_of(act)
+    fit, summary = np.column_stack([act.response(test.t, i) for i in range(rig.m)]), act.summary()
+    fig = step_response_figure(
+        test.t, test.tension, test.baseline, test.amplitudes, test.direction, fit,
+        f"twin sensors={sensors}: delay {summary['delay_s']:.3f} s, lag {summary['time_constant_s']:.3f} s, "
+        f"gain {summary['gain']:.3f}, largest rate {summary['slew_n_s']:.3g} N/s")
+    caption = (f"The twin's tension actuators: true tension change over the desired step ({test.amplitudes[0]:g} N "
+               f"solid, {test.amplitudes[1]:g} N dotted, along null(J)) and the fitted lag + delay (dashed)")
+    cases, traces = twin_cases(pcfg.compare, list(pcfg.update_hz), pcfg.state_source,
+                               [0.0, lag] if pcfg.preview else [0.0], rig, model, plant.dyn, twin, plant.loadcells,
+                               ref, landing, stick, rng, act.lag_model())
+    per_cable = {k: getattr(act, k).tolist() for k in ("delay_s", "time_constant_s", "gain", "slew_n_s")}
+    drive = actuator.drive_limit(rig, twin, ref.pose, ref.t, test.baseline[0])
+    drive["speed_bound"] = actuator.speed_bound(rig, ref.pose, ref.t, stick, twin.motor.max_cable_speed,
+                                                SPEED_BOUND_GRID_S)
+    rate = act.realised_rate_max(rig.tension_max - rig.tension_min)
+    return Comparison({"actuator_model": {**summary, "preview_s": lag, "per_cable": per_cable,
+                                          "step_amplitudes_n": test.amplitudes.tolist(), "realised_rate_max_n_s": rate},
+                       "drive": drive,
+                       "sensors": sensors}, cases, traces, [("actuator_steps", fig, caption)])
+
+
+def comparison(pcfg: PlantConfig, own: config.Controller, own_sim: SimResult, model: PlatformModel, ref: Reference,
+               landing: Landing | None, twin: TwinPlant | None, sensors: str, seed: int,
+               rng: Callable[[], np.random.Generator]) -> Comparison:
+    """Every compared controller on the ideal plant (:func:`ideal_cases`), then on ``twin`` if given
+    (:func:`twin_study`); the run's own case's plant keys and ``S_at_rest``, S of a platform that never moves (what
+    doing nothing scores)."""
+    rig = model.rig
+    stick = yardstick.to_si(yardstick.load(pcfg.yardstick_file, pcfg.yardstick_trajectory,
+                                           "plant.yardstick_file")[1])
+    case = ideal_case(own_sim, ref, rig, stick, own)
+    out: dict[str, Any] = {"plant": "ideal", "interface_hz": own.rate_hz, "state_source": "truth",
+                           "true_tension_violations": case["true_tension_violations"],
+                           "true_tension_excess_max_n": case["true_tension_excess_max_n"]}
+    cases, traces = ideal_cases(pcfg.compare, own, own_sim, rig, model, ref, landing, stick)
+    figures: list[tuple[str, Figure, str]] = []
+    if twin is not None:
+        study = twin_study(pcfg, twin, model, ref, landing, stick, sensors, seed, rng)
+        out["twin"] = study.metrics
+        cases, traces, figures = cases + study.cases, {**traces, **study.traces}, study.figures
+    out["cases"] = cases
+    at_rest = pose_error(np.tile(ref.pose[0], (len(ref.t), 1)), ref.pose)        # a platform that never moves
+    out["S_at_rest"] = float(np.sum(np.mean(at_rest ** 2, axis=0) / stick ** 2))
+    return Comparison(out, cases, traces, figures)
+
+
+def ideal_errors_table(cases: list[dict], traces: dict[str, tuple[np.ndarray, np.ndarray]]) -> pd.DataFrame:
+    """The ideal plant's cases' pose errors (m, rad) on their plant grids, long: controller, t, e_x … e_yaw (the bound
+    stage draws them beside its least-error trajectory)."""
+    parts = [pd.DataFrame({"controller": c["controller"], "t": traces[c["case"]][0],
+                           **dict(zip(ERROR_COLS, traces[c["case"]][1].T, strict=True))})
+             for c in cases if c["plant"] == "ideal"]
+    return pd.concat(parts, ignore_index=True)
