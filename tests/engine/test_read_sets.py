@@ -3,6 +3,7 @@ dependents, no other (the expected sets below are written from what each stage c
 ``@stage(reads=...)``), and a stage sees nothing of the config its key does not cover."""
 from __future__ import annotations
 
+import copy
 import functools
 
 import pytest
@@ -57,11 +58,13 @@ CHANGES = [
 ]
 
 
-@pytest.fixture(autouse=True)
-def _memoised_digests(monkeypatch):
-    """Source and file digests once per test (they do not change within one; the config is what varies)."""
-    monkeypatch.setattr(runner, "code_digest", functools.cache(runner.code_digest))
-    monkeypatch.setattr(runner, "_sha256", functools.cache(runner._sha256))
+@pytest.fixture(autouse=True, scope="module")
+def _memoised_digests():
+    """Source and file digests once per module (no test here changes them; the config is what varies)."""
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(runner, "code_digest", functools.cache(runner.code_digest))
+        mp.setattr(runner, "_sha256", functools.cache(runner._sha256))
+        yield
 
 
 @functools.cache
@@ -99,16 +102,20 @@ def test_every_key_keys_some_stage_unless_it_is_a_setting():
     def keyed(cfg):   # the config part of every stage's key (cheaper than the whole key, 200 times)
         return {name: runner.keyed_config(st, cfg) for name, st in known.items()}
 
-    base = keyed(_cfg())
+    # The leaves are changed in the plain resolved config (keyed_config reads any Mapping), not through OmegaConf:
+    # the same keyed parts, checked once here, at a fraction of the cost per leaf.
     plain = OmegaConf.to_container(_cfg(), resolve=True)
+    base = keyed(plain)
+    assert base == keyed(_cfg())
     settings = {"workspace.threads", "workspace.chunk", "bound.processes", "landing.processes"}
     dead = []
     for group in set(plain) - {"stages", "rerun", "seed", "cache"}:
         for path, value in _leaves(plain[group], group):
             if isinstance(value, (dict, list)) or value is None or value == "???":   # ???: a key the kind does not read
                 continue
-            changed = _cfg().copy()
-            OmegaConf.update(changed, path, _other(value))
+            changed = copy.deepcopy(plain)
+            *parents, leaf = path.split(".")
+            functools.reduce(lambda node, part: node[part], parents, changed)[leaf] = _other(value)
             if (keyed(changed) == base) != (path in settings):
                 dead.append(path)
     assert dead == []
