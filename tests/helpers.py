@@ -14,6 +14,7 @@ import sys
 import traceback
 from pathlib import Path
 from typing import Any
+from unittest import mock
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -68,7 +69,8 @@ def main_in_process(args: list[str]) -> subprocess.CompletedProcess[str]:
     interrupt.SIGNALS.clear()
     sys.argv = ["pipeline", *args]
     try:
-        with contextlib.chdir(ROOT), contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        with contextlib.chdir(ROOT), contextlib.redirect_stdout(out), contextlib.redirect_stderr(err), \
+                _mode_from_the_flags(args):
             try:
                 cli.main()
             except SystemExit as exc:
@@ -94,6 +96,21 @@ def main_in_process(args: list[str]) -> subprocess.CompletedProcess[str]:
         cli._FAILED.clear()
         interrupt.SIGNALS.clear()
     return subprocess.CompletedProcess(["python", "-m", "pipeline", *args], status, out.getvalue(), err.getvalue())
+
+
+def _mode_from_the_flags(args: list[str]) -> contextlib.AbstractContextManager[Any]:
+    """Hydra composes the whole config twice per launch: once only to read ``hydra.mode`` (``Hydra.get_mode``,
+    which returns None on any error), then for the run. Where nothing can set ``hydra.mode`` — conf/config.yaml does
+    not, no argument mentions a ``mode``, no flag but ``-m`` picks another primary config — that first compose
+    gives None, so it is skipped here (``-m`` alone then decides, as in Hydra's ``_run_app``): half the CPU of an
+    in-process launch. The subprocess tests (``run_pipeline``) keep Hydra's own path."""
+    from hydra._internal.hydra import Hydra
+    from omegaconf import OmegaConf
+
+    own = OmegaConf.load(ROOT / "conf" / "config.yaml").get("hydra", {}).get("mode") is None
+    if own and not any("mode" in a or (a.startswith("-") and a not in ("-m", "--multirun")) for a in args):
+        return mock.patch.object(Hydra, "get_mode", return_value=None)
+    return contextlib.nullcontext()
 
 
 def run_once(tmp_path_factory: Any, stage: str, *overrides: str) -> Path:

@@ -129,10 +129,20 @@ def test_rerun_equals_uninterrupted_run(interrupted):
         assert same_artifacts(base / "clean" / name, base / "rerun" / name) == [], name
 
 
-def test_corrupt_upstream_table_in_cache_is_recomputed(interrupted):
+@pytest.fixture(scope="module")
+def clean_run(tmp_path_factory):
+    """One uninterrupted run of the victim into ``<base>/cache`` (run directory ``<base>/clean``): no kill needed
+    for the corrupt-table check, so the fast suite does not pay the slow tests' kill and rerun."""
+    stage, overrides = victim()
+    base = tmp_path_factory.mktemp("clean")
+    harness.ok(harness.run_here(f"stages=[{stage}]", *overrides, cache_dir=base / "cache", run_dir=base / "clean"))
+    return stage, base
+
+
+def test_corrupt_upstream_table_in_cache_is_recomputed(clean_run):
     """A damaged upstream Parquet table in the cache: caught by the digest check before the stage that
     reads it runs; only the upstream entry is rebuilt, the downstream entry stays valid and is reused."""
-    stage, base, _, _, _ = interrupted
+    stage, base = clean_run
     ups = registry()[stage].needs
     if not ups:
         pytest.skip(f"{stage} has no upstream stage")
