@@ -29,11 +29,9 @@ def run(ctx: StageContext) -> dict[str, Any]:
     rig = ctx.cfg.rig
     carried = report.carried(rig, ctx.cfg.plain["landing"]) if cfg.drone_on_deck else rig
     bounds, axes = report.grid(rig, cfg)
-    frame_section = cfg.frame_member_m or None
-    meshes = report.meshes(cfg)
+    frame_section, meshes = cfg.frame_member_m or None, report.meshes(cfg)
     obstacles = ((frame_members(rig.bounds, frame_section),) if frame_section else ()) + tuple(meshes)
-    positions = mesh_positions(axes)
-    conditions = run_conditions(cfg.conditions, cfg.floor)
+    positions, conditions = mesh_positions(axes), run_conditions(cfg.conditions, cfg.floor)
     log.info("[workspace] %s: %d positions x %d cases, conditions %s, FCL sample %d per case", rig.name,
              len(positions), len(cfg.cases), conditions, cfg.fcl_sample)
     start = time.perf_counter()
