@@ -16,7 +16,7 @@ from pipeline.engine.config import compose_group, compose_typed
 from pipeline.landing.experiment import Worker, run_sea
 from pipeline.landing.setup import build
 from pipeline.motion.params import generate
-from pipeline.schemas.rig import build as build_rig
+from pipeline.rig.config import build as build_rig
 
 TARGET_S = 300.0
 

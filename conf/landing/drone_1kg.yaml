@@ -51,9 +51,9 @@ forecast:
   model: auto           # ar | spectral | auto: the one with the smaller forecast error on the compare seas
   order: 80             # states: AR(80) at the camera's 10 Hz (8 s of lags); 40 spectral bands
   measurement_std_deg: 0.1   # camera estimate error the Kalman filter assumes (the stage reports the measured one)
-  z: 1.0                # descend when |forecast| + z sigma is within the attitude limits at the expected contact and
-                        #   the touchdown speed + the forecast tilt rate x the feet's lever + z x the hover error's
-                        #   rate (noise_m / noise_time_s) within the vertical-velocity limit
+  level: 0.95          # predictive descends when the predicted probability that the touchdown meets every limit
+                        #   (the chance constraint over the forecast's sample paths) reaches this level
+  samples: 200          # forecast sample paths per frame (common random numbers per sea: seeded by the sea)
   ar_min_frames: 100    # 10 s of history before the online AR fit
   compare_seas: 4
   spectral_seed: 1000   # a sea outside the landings' seeds: its component amplitudes (no phases) = the spectrum

@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass, field, replace
-from typing import TYPE_CHECKING, Any, ClassVar, List
+from typing import TYPE_CHECKING, Any, ClassVar, List  # noqa: UP035  (Hydra's structured configs)
 
 from omegaconf import MISSING
 
 from pipeline.engine.fields import setting
-from pipeline.errors import ConfigError, non_negative, positive, require
+from pipeline.errors import ConfigError, in_range, non_negative, positive, require
 
 if TYPE_CHECKING:
     from pipeline.rig.geometry import Rig
@@ -30,9 +30,9 @@ ESTIMATORS = ("paper", "fitEllipse", "fitEllipseDirect", "ippe", "sqpnp")
 class Drone:
     """The landed drone as a rigid body (``landing.payload: rigid``); its mass is ``landing.mass_kg``."""
 
-    inertia_kgm2: List[List[float]] = MISSING  # about its CoM, body axes (kg m^2)
+    inertia_kgm2: List[List[float]] = MISSING  # noqa: UP006 about its CoM, body axes (kg m^2)
     com_height_m: float = MISSING      # CoM above its feet = above the deck's top face once landed
-    feet_m: List[List[float]] = MISSING  # feet [x, y] about the CoM's vertical (m)
+    feet_m: List[List[float]] = MISSING  # noqa: UP006 feet [x, y] about the CoM's vertical (m)
     deck_margin_m: float = MISSING     # a buildable deck: at least the feet's extent + 2 x this margin
 
 
@@ -90,7 +90,8 @@ class Forecast:
     model: str = MISSING               # auto | ar | spectral
     order: int = MISSING               # states p of both models: AR order, 2 x the spectral model's oscillators
     measurement_std_deg: float = MISSING   # the camera estimate's error std the Kalman filter assumes
-    z: float = MISSING                 # descend when |forecast| + z sigma is within the limits (pipeline.landing)
+    level: float = MISSING             # predictive descends when the predicted P(all touchdown limits hold) >= level
+    samples: int = MISSING             # sample paths of the forecast the touchdown probability is counted over
     ar_min_frames: int = MISSING       # frames of history before the online AR model is fitted
     compare_seas: int = MISSING        # seas (the first ones) whose full hover record scores ar vs spectral
     spectral_seed: int = MISSING       # the sea seed whose component amplitudes (no phases) give the spectral model
@@ -118,7 +119,7 @@ class Landing:
     payload: str = MISSING     # point_mass (at the platform's CoM, the paper's reading) | rigid (landing.drone on deck)
     drone: Drone = field(default_factory=Drone)
     # --- the drone-landing experiment (stage landing, pipeline/landing/) ---
-    policies: List[str] = MISSING      # immediate | threshold | predictive | oracle
+    policies: List[str] = MISSING      # noqa: UP006 immediate | threshold | predictive | oracle
     landings: int = MISSING            # landings per policy: one per sea, seeds seed .. seed + landings - 1
     seed: int = MISSING                # the first sea seed (replaces trajectory.seed); landing i uses seed + i
     plant: str = MISSING               # the plant the rig runs on: ideal
@@ -160,7 +161,8 @@ class Landing:
                 f"must be one of {', '.join(ESTIMATORS)}; got {self.estimator!r}")
         require(self.forecast.model in FORECASTS, "landing.forecast.model",
                 f"must be one of {', '.join(FORECASTS)}; got {self.forecast.model!r}")
-        for key in ("landings", "processes", "forecast.order", "forecast.ar_min_frames", "forecast.compare_seas"):
+        for key in ("landings", "processes", "forecast.order", "forecast.ar_min_frames", "forecast.compare_seas",
+                    "forecast.samples"):
             v = _get(d, key)
             require(isinstance(v, int) and not isinstance(v, bool) and v >= 1, f"landing.{key}",
                     f"must be an integer >= 1, got {v!r}")
@@ -172,7 +174,8 @@ class Landing:
                  "markers.circle_diameter_m", "markers.marker_diameter_m", "descent.time_s", "descent.flare_m",
                  "descent.touchdown_speed_m_s", "gear.stiffness_n_m",
                  "gear.damping_n_s_m", "forecast.measurement_std_deg", "output.mcap_rate_hz")
-        non_negative(d, GROUP, "hover.start_s", "hover.noise_m", "forecast.z")
+        non_negative(d, GROUP, "hover.start_s", "hover.noise_m")
+        in_range(d, GROUP, "forecast.level", 0.0, 1.0)
         for key in ("roll_deg", "pitch_deg", "vz_m_s", "lateral_m"):   # no deck attitude meets a limit <= 0
             positive(d, GROUP, f"full_scale.{key}")
         require(self.forecast.order < self.forecast.ar_min_frames, "landing.forecast.ar_min_frames",

@@ -54,6 +54,50 @@ class Contact:
     lateral: float
 
 
+@dataclass(frozen=True)
+class Contacts:
+    """First contacts of S descents on one time grid: ``found`` (S,); ``k`` the first grid step at or below the
+    deck, the gap closing at the fraction ``frac`` of the step before it; time, v_z,rel, lateral offset (NaN where
+    none)."""
+
+    found: np.ndarray
+    k: np.ndarray
+    frac: np.ndarray
+    t: np.ndarray
+    vz_rel: np.ndarray
+    lateral: np.ndarray
+
+    def at(self, y: np.ndarray) -> np.ndarray:
+        """Samples y (S, N, ...) linearly interpolated at each contact (NaN where none)."""
+        s = np.arange(len(self.k))
+        k = np.maximum(self.k, 1)
+        f = self.frac.reshape(-1, *([1] * (y.ndim - 2)))
+        out = y[s, k - 1] + f * (y[s, k] - y[s, k - 1])
+        return np.where(self.found.reshape(f.shape), out, np.nan)
+
+
+def contacts(t: np.ndarray, h: np.ndarray, normal: np.ndarray, offset: np.ndarray, noise_z: np.ndarray,
+             feet: np.ndarray) -> Contacts:
+    """First contacts on the grid t (N,) of S descents whose feet are h (N,) above the deck centre (module
+    docstring): deck normals (S,N,3), the drone's horizontal offset from the deck centre (S,N,2), its height error
+    (S,N). A descent touching at the grid's first step (already below) or never counts as not found."""
+    xy = offset[:, :, None, :] + feet[None, None]                       # foot minus centre, (S, N, F, 2)
+    slope = -(normal[..., 0, None] * xy[..., 0] + normal[..., 1, None] * xy[..., 1]) / normal[..., 2, None]
+    gap = (h[None] + noise_z)[..., None] - slope                        # (S, N, F)
+    hit = gap.min(axis=2) <= 0.0
+    k = np.argmax(hit, axis=1)
+    found = hit[np.arange(len(k)), k] & (k > 0)
+    k = np.where(found, k, 1)
+    s = np.arange(len(k))
+    foot = np.argmin(gap[s, k], axis=1)
+    g1, g0 = gap[s, k, foot], gap[s, k - 1, foot]
+    dt = t[k] - t[k - 1]
+    frac = np.where(found, g0 / np.where(g0 - g1 > 0, g0 - g1, 1.0), 0.0)
+    off = offset[s, k - 1] + frac[:, None] * (offset[s, k] - offset[s, k - 1])
+    nan = np.where(found, 1.0, np.nan)
+    return Contacts(found, k, frac, (t[k - 1] + frac * dt) * nan, (g1 - g0) / dt * nan, np.hypot(*off.T) * nan)
+
+
 def first_contact(t: np.ndarray, centre: np.ndarray, normal: np.ndarray, offset: np.ndarray, noise_z: np.ndarray,
                   t0: float, h0: float, T: float, v: float, hf: float, feet: np.ndarray) -> Contact | None:
     """The first time from ``t0`` at which a foot meets the deck plane (module docstring), None if never within t.
@@ -61,21 +105,10 @@ def first_contact(t: np.ndarray, centre: np.ndarray, normal: np.ndarray, offset:
     j0 = int(np.searchsorted(t, t0 - 1e-12))
     tt = t[j0:]
     h, _ = descent_height(tt - t0, h0, T, v, hf)
-    n = normal[j0:]
-    xy = offset[j0:, None, :] + feet[None, :, :]                      # foot minus centre, (N, F, 2)
-    slope = -(n[:, None, 0] * xy[..., 0] + n[:, None, 1] * xy[..., 1]) / n[:, None, 2]
-    gap = (h + noise_z[j0:])[:, None] - slope                        # (N, F)
-    low = gap.min(axis=1)
-    hit = np.flatnonzero(low <= 0.0)
-    if hit.size == 0 or hit[0] == 0:
+    c = contacts(tt, h, normal[None, j0:], offset[None, j0:], noise_z[None, j0:], feet)
+    if not c.found[0]:
         return None
-    k = int(hit[0])
-    foot = int(np.argmin(gap[k]))
-    g1, g0 = gap[k, foot], gap[k - 1, foot]
-    dt = tt[k] - tt[k - 1]
-    frac = g0 / (g0 - g1)
-    return Contact(j0 + k, float(tt[k - 1] + frac * dt), float((g1 - g0) / dt),
-                   float(np.hypot(*(offset[j0 + k - 1] + frac * (offset[j0 + k] - offset[j0 + k - 1])))))
+    return Contact(j0 + int(c.k[0]), float(c.t[0]), float(c.vz_rel[0]), float(c.lateral[0]))
 
 
 @dataclass(frozen=True)

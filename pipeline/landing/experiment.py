@@ -8,7 +8,9 @@ controller on the plant (once, shared by every policy: the drone hovers without 
 a frame at each camera period from ``hover.start_s`` (pipeline.vision: render, detect, the configured estimator
 with the camera group's fallback, as the camera stage) — lazily, up to the last frame a policy reads, and shared
 by the policies since the frames do not depend on them before their decision. A policy picks the frame at which
-the descent starts (pipeline.landing.policies); the feet meet the deck (pipeline.landing.contact); the rig, now
+the descent starts (``decide``: immediate, threshold on the estimate, and the chance rule of pipeline.landing.chance
+for predictive, on the Kalman forecast's sample paths, and for the oracle, on the true future); the feet meet the
+deck (pipeline.landing.contact); the rig, now
 carrying the drone (the loaded rig, unannounced: the controller's model is not told), is simulated for
 ``after_s`` from the plastic-impact state. Verdict: |roll|, |pitch|, |v_z,rel|, lateral offset within the scaled
 limits and every control step's QP solved (the tensions then stay within their limits; a failed QP holds the last
@@ -27,6 +29,7 @@ from pipeline.control.factory import make_controller
 from pipeline.control.landing import Landing
 from pipeline.control.plant import Plant, PlatformModel
 from pipeline.control.simulate import Reference, simulate
+from pipeline.landing.chance import Limits, Prediction, predict, sample_paths, spline_matrix
 from pipeline.landing.contact import Contact, descent_height, first_contact, gear_impact, plastic_jump, top_centre
 from pipeline.landing.forecast import Forecaster
 from pipeline.motion.params import from_params
@@ -42,23 +45,8 @@ CHUNK = 10
 """Frames rendered at a time when a policy reads past the rendered ones."""
 CONTACT_MARGIN_S = 3.0
 """Searched for the contact beyond the cubic part of the descent (the flare and the deck's tilt under the feet)."""
-
-
-@dataclass(frozen=True)
-class Limits:
-    """Touchdown limits at the simulator's scale: |roll|, |pitch| (rad), |v_z,rel| (m/s), lateral offset (m)."""
-
-    roll: float
-    pitch: float
-    vz: float
-    lateral: float
-
-
-def scaled_limits(full: Any, translation_scale: float, rotation_scale: float) -> Limits:
-    """Full-scale limits × the simulator's scale factors: angles × rotation_scale, lengths × translation_scale,
-    velocities × translation_scale (the seed keeps time unscaled: 50 s of ship motion at its own periods)."""
-    return Limits(np.radians(full.roll_deg) * rotation_scale, np.radians(full.pitch_deg) * rotation_scale,
-                  full.vz_m_s * translation_scale, full.lateral_m * translation_scale)
+FINE_STEP_S = 0.01
+"""Grid of predictive's predicted touchdowns (the forecast's frames splined onto it)."""
 
 
 @dataclass(frozen=True)
@@ -150,15 +138,17 @@ class Deck_:
     noise: np.ndarray
     ref: Reference
     tau: np.ndarray        # tensions at the plant grid (N, m) while tracking (NaN for the reference)
+    seed: int
 
 
-def hover_noise(rng: np.random.Generator, t: np.ndarray, std: float, tc: float) -> np.ndarray:
-    """(N,3) smooth position-hold error: a first-order Gauss–Markov process e₁ (σ√2, time constant τ) through a
+def hover_noise(rng: np.random.Generator, t: np.ndarray, std: float, tc: float,
+                shape: tuple[int, ...] = ()) -> np.ndarray:
+    """(N, *shape, 3) smooth position-hold error: a first-order Gauss–Markov process e₁ (σ√2, time constant τ) through a
     first-order lag of the same τ (the drone's position loop), e₂ with std σ and a finite rate (std σ/τ):
     e₁ ← φ e₁ + √(1−φ²) σ√2 w, e₂ ← φ e₂ + (1−φ) e₁, φ = exp(−dt/τ), both started stationary."""
     dt = float(t[1] - t[0])
     phi = np.exp(-dt / tc)
-    w = rng.standard_normal((len(t), 3)) * std * np.sqrt(2.0)
+    w = rng.standard_normal((len(t), *shape, 3)) * std * np.sqrt(2.0)
     g = np.sqrt(1 - phi * phi)
     e1 = lfilter([g], [1.0, -phi], w, axis=0, zi=(1 - g) * w[:1])[0]            # e1[0] = w[0]
     return lfilter([1 - phi], [1.0, -phi], e1, axis=0, zi=phi * e1[:1])[0]      # e2[0] = e1[0]
@@ -180,7 +170,7 @@ def sea_deck(w: Worker, seed: int, truth_tracking: bool = False) -> Deck_:
     centre, normal = top_centre(x[:, :6], s.top)
     h = s.landing.hover
     noise = hover_noise(np.random.default_rng([seed, 1]), ref.t, h.noise_m, h.noise_time_s)
-    return Deck_(ref.t, x, centre, normal, noise, ref, tau)
+    return Deck_(ref.t, x, centre, normal, noise, ref, tau, seed)
 
 
 class Stream:
@@ -249,6 +239,7 @@ class Outcome:
     qp_failures: int = 0
     platform_err_deg: float = np.nan
     est_err_deg: np.ndarray = field(default_factory=lambda: np.full(2, np.nan))
+    p_decide: float = np.nan               # the rule's predicted probability of a touchdown within the limits
     failed: tuple[str, ...] = ("timeout",)
     forecast: np.ndarray | None = None     # (frames, 2) predictive's forecast for the touchdown instant
     post: Any = None                       # the after-touchdown SimResult
@@ -302,25 +293,11 @@ def touchdown(w: Worker, d: Deck_, policy: str, k: int | None, t_k: float) -> Ou
     out.peak_tension, out.min_tension = float(post.tau.max()), float(post.tau.min())
     out.qp_failures = int((~post.ok).sum())
     out.platform_err_deg = float(np.degrees(np.abs(wrap_angle(post.x[:, 3:5] - r.pose[j:j + len(post.t), 3:5])).max()))
-    failed = [name for name, v, cap in (("roll", out.roll, lim.roll), ("pitch", out.pitch, lim.pitch),
-                                         ("vz", out.vz_rel, lim.vz), ("lateral", out.lateral, lim.lateral))
-              if abs(v) > cap]
+    failed = lim.failed(out.roll, out.pitch, out.vz_rel, out.lateral)
     if out.qp_failures or not post.completed:
         failed.append("tension")
     out.failed = tuple(failed)
     return out
-
-
-def kinematic_ok(w: Worker, d: Deck_, t_k: float) -> bool:
-    """Would a descent from t_k meet every contact limit (the oracle's screen before the after-touchdown run)?"""
-    s = w.s
-    c = contact(w, d, t_k)
-    if c is None:
-        return False
-    rpy = wrap_angle(_interp(d.t, d.x[:, 3:6], c.t) - np.asarray(s.rig.home_rpy))
-    lim = s.limits
-    return bool(abs(rpy[0]) <= lim.roll and abs(rpy[1]) <= lim.pitch and abs(c.vz_rel) <= lim.vz
-                and c.lateral <= lim.lateral)
 
 
 def horizon(s: Setup) -> int:
@@ -335,61 +312,98 @@ def forecaster(s: Setup) -> Forecaster:
                       1.0 / s.camera.rate_hz)
 
 
+def window(s: Setup) -> int:
+    """Camera frames spanning a descent's contact window (descent.time_s + CONTACT_MARGIN_S)."""
+    return int(np.ceil((s.landing.descent.time_s + CONTACT_MARGIN_S) * s.camera.rate_hz - 1e-9))
+
+
+class Touchdowns:
+    """predictive's touchdown predictor on one sea (pipeline.landing.chance): the forecast's sample paths on a
+    FINE_STEP_S grid over the contact window, the hover error's sample paths; both seeded by the sea."""
+
+    def __init__(self, w: Worker, seed: int) -> None:
+        s, L = w.s, w.s.landing
+        dsc, dt = L.descent, 1.0 / s.camera.rate_hz
+        self.w, self.n = w, window(s)
+        self.tau = np.arange(0.0, self.n * dt + 1e-9, FINE_STEP_S)
+        self.h = descent_height(self.tau, L.hover.altitude_m, dsc.time_s, dsc.touchdown_speed_m_s, dsc.flare_m)[0]
+        self.W = spline_matrix(self.n, dt, self.tau)
+        S = L.forecast.samples
+        self.z = np.random.default_rng([seed, 3]).standard_normal((2, S, self.n + 1))
+        e = hover_noise(np.random.default_rng([seed, 4]), self.tau, L.hover.noise_m, L.hover.noise_time_s, (S,))
+        self.noise = np.swapaxes(e, 0, 1)                                  # (S, N, 3)
+        self.home = np.asarray(s.rig.home_rpy, float)
+
+    def __call__(self, fc: Forecaster, yaw: float) -> Prediction | None:
+        """The touchdowns of a descent starting now, from the forecaster's joint roll and pitch forecast (the yaw
+        held at its last estimate), None while it has no model."""
+        paths = fc.path(self.n)
+        if paths is None:
+            return None
+        roll, pitch = (sample_paths(m, c, z) @ self.W.T for (m, c), z in zip(paths, self.z, strict=True))
+        rpy = np.stack([roll, pitch, np.full_like(roll, yaw)], axis=-1) + self.home
+        return predict(self.tau, self.h, rpy, self.noise[..., :2], self.noise[..., 2], self.w.feet, self.home,
+                       self.w.s.limits)
+
+
+def truth(w: Worker, d: Deck_, t_k: float) -> Prediction:
+    """The oracle's prediction: the true future (the tracked deck, the true hover error) on the plant grid."""
+    L = w.s.landing
+    dsc = L.descent
+    j0 = int(np.searchsorted(d.t, t_k - 1e-12))
+    end = int(np.searchsorted(d.t, t_k + dsc.time_s + CONTACT_MARGIN_S))
+    tt = d.t[j0:end]
+    h = descent_height(tt - t_k, L.hover.altitude_m, dsc.time_s, dsc.touchdown_speed_m_s, dsc.flare_m)[0]
+    return predict(tt, h, d.x[None, j0:end, 3:6], d.noise[None, j0:end, :2], d.noise[None, j0:end, 2], w.feet,
+                   np.asarray(w.s.rig.home_rpy, float), w.s.limits)
+
+
 def decide(w: Worker, d: Deck_, stream: Stream, policy: str,
-           truth_forecast: bool = False) -> tuple[int | None, Outcome | None, np.ndarray | None]:
-    """The frame at which ``policy`` starts the descent (None: none within the wait), the oracle's outcome (it
-    has run it already) and predictive's forecasts."""
-    s, lim = w.s, w.s.limits
+           truth_forecast: bool = False) -> tuple[int | None, float, np.ndarray | None]:
+    """The frame at which ``policy`` starts the descent (None: none within the wait), the predicted probability of
+    a touchdown within the limits there, and predictive's mean predicted touchdown roll and pitch per frame.
+    predictive and oracle: the chance rule (pipeline.landing.chance), on the forecast or on the true future
+    (``truth_forecast``: predictive with the oracle's knowledge, the same rule)."""
+    lim = w.s.limits
     K = len(stream.t)
     if policy == "immediate":
-        return 0, None, None
+        return 0, np.nan, None
     if policy == "threshold":
         for k in range(K):
             e = stream.rpy(k)
             if abs(e[0]) <= lim.roll and abs(e[1]) <= lim.pitch:
-                return k, None, None
-        return None, None, None
-    if policy == "oracle":
-        for k in range(K):
-            if kinematic_ok(w, d, float(stream.t[k])):
-                out = touchdown(w, d, policy, k, float(stream.t[k]))
-                if out.success:
-                    return k, out, None
-        return None, None, None
-    if policy != "predictive":
+                return k, np.nan, None
+        return None, np.nan, None
+    if policy not in ("predictive", "oracle"):
         raise ValueError(f"unknown policy {policy!r}")
-    L = s.landing
-    h = horizon(s)
-    hs = [h - 1, h, h + 1]
-    fc = forecaster(s)
+    level = w.s.landing.forecast.level
+    if policy == "oracle" or truth_forecast:
+        for k in range(K):
+            if truth(w, d, float(stream.t[k])).prob >= level:
+                return k, 1.0, None
+        return None, np.nan, None
+    fc, td = forecaster(w.s), Touchdowns(w, d.seed)
     trace = np.full((K, 2), np.nan)
-    cap = np.array([lim.roll, lim.pitch])
-    lever = np.abs(w.feet).max(axis=0)[::-1]                 # roll tilts the feet across y, pitch across x
-    vz_noise = L.forecast.z * L.hover.noise_m / L.hover.noise_time_s
+    yaw = 0.0
     for k in range(K):
-        if truth_forecast:
-            at = stream.t[k] + np.array(hs) / s.camera.rate_hz
-            mean = np.array([wrap_angle(_interp(d.t, d.x[:, 3:5], a) - np.asarray(s.rig.home_rpy)[:2]) for a in at])
-            std = np.zeros_like(mean)
-        else:
-            fc.update(stream.rpy(k))
-            got = [fc.predict(hh) for hh in hs]
-            if got[0] is None:
-                continue
-            mean, std = np.array([g[0] for g in got]), np.array([g[1] for g in got])   # type: ignore[index]
-        trace[k] = mean[1]
-        rate = 0.5 * (mean[2] - mean[0]) * s.camera.rate_hz
-        vz = L.descent.touchdown_speed_m_s + float(np.abs(rate) @ lever) + vz_noise
-        if np.all(np.abs(mean[1]) + L.forecast.z * std[1] <= cap) and vz <= lim.vz:
-            return k, None, trace
-    return None, None, trace
+        e = stream.rpy(k)
+        fc.update(e)
+        yaw = float(e[2]) if np.isfinite(e[2]) else yaw
+        pred = td(fc, yaw)
+        if pred is None:
+            continue
+        if pred.contact.found.any():
+            trace[k] = [np.nanmean(pred.roll), np.nanmean(pred.pitch)]
+        if pred.prob >= level:
+            return k, pred.prob, trace
+    return None, np.nan, trace
 
 
 def land(w: Worker, d: Deck_, stream: Stream, policy: str, truth_forecast: bool = False) -> Outcome:
     """One landing of ``policy`` on the deck d seen through ``stream``."""
-    k, done, trace = decide(w, d, stream, policy, truth_forecast)
-    out = done or touchdown(w, d, policy, k, float(stream.t[k]) if k is not None else np.nan)
-    out.forecast = trace
+    k, p, trace = decide(w, d, stream, policy, truth_forecast)
+    out = touchdown(w, d, policy, k, float(stream.t[k]) if k is not None else np.nan)
+    out.forecast, out.p_decide = trace, p
     if k is not None:
         e = stream.rpy(k) if not stream.truth else stream.true_rpy[k]
         out.est_err_deg = np.degrees(wrap_angle(e[:2] - stream.true_rpy[k, :2]))

@@ -97,6 +97,7 @@ class Kalman:
     def set_model(self, A: np.ndarray, Q: np.ndarray, H: np.ndarray) -> None:
         self.A, self.Q, self.H = A, Q, H
         self._ahead: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        self._path: dict[int, tuple[np.ndarray, np.ndarray]] = {}
 
     def update(self, z: float) -> None:
         """Predict one step, then correct with the measurement z (skipped when NaN: a frame without an estimate)."""
@@ -121,10 +122,30 @@ class Kalman:
         return float(g @ self.x), float(np.sqrt(max(g @ self.P @ g + self.H @ S @ self.H, 0.0)))
 
 
-_SPECTRAL: dict[tuple, list] = {}
+    def path(self, n: int) -> tuple[np.ndarray, np.ndarray]:
+        """Joint forecast of y_k … y_{k+n} (k: now): mean C x̂ and covariance C P Cᵀ + N, C_j = H Aʲ,
+        N_jl = H A^{l−j} S_j Hᵀ for l ≥ j, S_j = Σ_{i<j} Aⁱ Q Aⁱᵀ (the process noise between k and k + j)."""
+        if n not in self._path:
+            C = np.empty((n + 1, len(self.H)))
+            C[0] = self.H
+            for j in range(n):
+                C[j + 1] = C[j] @ self.A
+            N = np.zeros((n + 1, n + 1))
+            S = np.zeros_like(self.Q)
+            for j in range(1, n + 1):
+                S = self.A @ S @ self.A.T + self.Q
+                N[j, j:] = C[: n + 1 - j] @ S @ self.H
+            self._path[n] = (C, np.triu(N) + np.triu(N, 1).T)
+        C, N = self._path[n]
+        return C @ self.x, C @ self.P @ C.T + N
 
 
-def spectral_models(spectral: tuple[np.ndarray, np.ndarray], p: int, dt: float) -> list:
+Model = tuple[tuple[np.ndarray, np.ndarray, np.ndarray], np.ndarray]
+"""((A, Q, H), the stationary P) of one angle."""
+_SPECTRAL: dict[tuple, list[Model]] = {}
+
+
+def spectral_models(spectral: tuple[np.ndarray, np.ndarray], p: int, dt: float) -> list[Model]:
     """The roll and pitch oscillator models ((A, Q, H), stationary P) of the spectral model, built once per process
     for a given spectrum, p and dt (they depend on nothing else)."""
     key = (spectral[0].tobytes(), spectral[1].tobytes(), p, dt)
@@ -145,7 +166,7 @@ class Forecaster:
         self.history: list[np.ndarray] = []
         self.filters: list[Kalman] | None = None
         if kind == "spectral":
-            self.filters = [Kalman(*m, r, P0) for m, P0 in spectral_models(spectral, p, dt)]
+            self.filters = [Kalman(A, Q, H, r, P0) for (A, Q, H), P0 in spectral_models(spectral, p, dt)]
 
     def _fit(self) -> None:
         H = np.array(self.history)
@@ -172,6 +193,10 @@ class Forecaster:
         if self.filters is not None:
             for f, zi in zip(self.filters, z, strict=True):
                 f.update(zi)
+
+    def path(self, n: int) -> list[tuple[np.ndarray, np.ndarray]] | None:
+        """Roll's and pitch's joint forecasts over the next n frames (Kalman.path), None without a model yet."""
+        return None if self.filters is None else [f.path(n) for f in self.filters]
 
     def predict(self, h: int) -> tuple[np.ndarray, np.ndarray] | None:
         if self.filters is None:

@@ -112,9 +112,14 @@ def summary(rows: list[dict[str, Any]], policies: list[str]) -> dict[str, Any]:
                   "platform_error_after_p95_deg": p95(col("platform_err_deg")),
                   "estimation_error_at_decision_rms_deg": _rms(np.c_[col("est_err_roll_deg"),
                                                                       col("est_err_pitch_deg")]),
+                  "predicted_success_pct": _pct(mean(col("p_decide"))),
                   "failures_by_cause": {c: sum(x["cause"] == c for x in failed) for c in CAUSES},
                   "failed_checks": dict(sorted(checks.items()))}
     return out
+
+
+def _pct(p: float | None) -> float | None:
+    return None if p is None else 100.0 * p
 
 
 def _rms(e: np.ndarray) -> float | None:

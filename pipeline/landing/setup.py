@@ -11,7 +11,8 @@ import numpy as np
 
 from pipeline.control.landing import Landing
 from pipeline.errors import ConfigError, require
-from pipeline.landing.experiment import CONTACT_MARGIN_S, CameraSetup, Setup, scaled_limits
+from pipeline.landing.chance import scaled_limits
+from pipeline.landing.experiment import CONTACT_MARGIN_S, CameraSetup, Setup
 from pipeline.vision.camera import camera_from_fov
 from pipeline.vision.deck import deck_from_diameter
 from pipeline.vision.render import Look

@@ -230,7 +230,8 @@ LANDING = Meaning(rules={"name": "str", "mass_kg": "num >=0", "time_s": "num >=0
                          "full_scale.roll_deg": "num >0", "full_scale.pitch_deg": "num >0",
                          "full_scale.vz_m_s": "num >0", "full_scale.lateral_m": "num >0", "forecast": "any",
                          "forecast.model": "str choice=auto|ar|spectral", "forecast.order": "int >=1",
-                         "forecast.measurement_std_deg": "num >0", "forecast.z": "num >=0",
+                         "forecast.measurement_std_deg": "num >0", "forecast.level": "num >=0 <=1",
+                         "forecast.samples": "int >=1",
                          "forecast.ar_min_frames": "int >=1", "forecast.compare_seas": "int >=1",
                          "forecast.spectral_seed": "int >=0", "output": "any", "output.mcap_frames": "int >=0",
                          "output.mcap_rate_hz": "num >0"})
