@@ -58,7 +58,7 @@ def run(ctx: StageContext) -> dict:
     seeds = [L.seed + i for i in range(min(L.forecast.compare_seas, L.landings))]
     compare = montecarlo.compare_forecasts(setup, seeds, L.processes)
     setup = montecarlo.with_forecast(setup, compare["pick"] if L.forecast.model == "auto" else L.forecast.model)
-    rows, detail = montecarlo.run(setup, L.processes)
+    rows, detail, estimation = montecarlo.run(setup, L.processes)
     summary = montecarlo.summary(rows, list(L.policies))
     ctx.table("landings", pd.DataFrame(rows))
     lim = setup.limits
@@ -78,7 +78,7 @@ def run(ctx: StageContext) -> dict:
                                                     setup.camera.deck, L.hover.altitude_m, L.output.mcap_rate_hz,
                                                     camera["output"]["mcap_scale"], camera["output"]["jpeg_quality"]):
             out.write(topic, schema, msg, t)
-    return {"policies": summary, "forecast": {**compare, "used": setup.forecast},
+    return {"policies": summary, "forecast": {**compare, "used": setup.forecast}, "estimation": estimation,
             "limits": {"roll_deg": float(np.degrees(lim.roll)), "pitch_deg": float(np.degrees(lim.pitch)),
                        "vz_m_s": lim.vz, "lateral_m": lim.lateral,
                        "translation_scale": float(params["ship"]["translation_scale"]),

@@ -23,6 +23,7 @@ landings: 50            # landings per policy, one per sea: sea seeds seed .. se
 seed: 0
 plant: ideal            # the rig's plant: the rigid-body model the controller was designed on
 estimator: paper        # the seed's Chapter 5 estimator (camera.fallback below camera.small_tilt_deg), as the camera stage
+pnp: sqpnp              # the PnP alternative run on the same frames, its error measured beside (metrics estimation.*)
 after_s: 1.0            # simulated after touchdown: peak tension, QP failures, platform error with the drone on deck
 processes: 2            # Monte-Carlo worker processes (one sea each at a time)
 hover:

@@ -24,6 +24,8 @@ PLANTS = ("ideal",)
 """The plant the rig is simulated on in the drone-landing experiment (a twin plant can be added here)."""
 ESTIMATORS = ("paper", "fitEllipse", "fitEllipseDirect", "ippe", "sqpnp")
 """pipeline.vision.methods.METHODS (kept here as names: this module imports no OpenCV)."""
+PNP = ("ippe", "sqpnp", "none")
+"""The PnP alternatives the landing measures beside the estimator (none: not run)."""
 
 
 @dataclass
@@ -124,6 +126,7 @@ class Landing:
     seed: int = MISSING                # the first sea seed (replaces trajectory.seed); landing i uses seed + i
     plant: str = MISSING               # the plant the rig runs on: ideal
     estimator: str = MISSING           # the camera estimator (pipeline.vision.methods); camera.fallback at small tilt
+    pnp: str = MISSING                 # PnP run on the same frames beside it, its error measured: ippe | sqpnp | none
     after_s: float = MISSING           # simulated time after touchdown (tension and platform-error checks)
     processes: int = setting()         # worker processes of the Monte Carlo (cannot change a result)
     hover: Hover = field(default_factory=Hover)
@@ -159,6 +162,7 @@ class Landing:
         require(self.plant in PLANTS, "landing.plant", f"must be one of {', '.join(PLANTS)}; got {self.plant!r}")
         require(self.estimator in ESTIMATORS, "landing.estimator",
                 f"must be one of {', '.join(ESTIMATORS)}; got {self.estimator!r}")
+        require(self.pnp in PNP, "landing.pnp", f"must be one of {', '.join(PNP)}; got {self.pnp!r}")
         require(self.forecast.model in FORECASTS, "landing.forecast.model",
                 f"must be one of {', '.join(FORECASTS)}; got {self.forecast.model!r}")
         for key in ("landings", "processes", "forecast.order", "forecast.ar_min_frames", "forecast.compare_seas",

@@ -184,6 +184,7 @@ class Stream:
         home = np.r_[s.rig.home_rpy]
         self.true_rpy = wrap_angle(d.x[self.j, 3:6] - home)
         self.est = np.full((len(self.t), 3), np.nan)
+        self.pnp = np.full((len(self.t), 3), np.nan)     # landing.pnp's estimate on the same frames
         self.done = 0
         self.rng = np.random.default_rng([seed, 2])
         self.images: dict[int, np.ndarray] = {}
@@ -206,12 +207,15 @@ class Stream:
             views = [self.view(i) for i in idx]
             c = self.s.camera
             est = self.s.landing.estimator
-            methods = tuple(dict.fromkeys((est, *(() if c.fallback == "none" else (c.fallback,)))))
+            extra = tuple(m for m in (c.fallback, self.s.landing.pnp) if m != "none")
+            methods = tuple(dict.fromkeys((est, *extra)))
             res = run_images(c.cam, c.deck, self.t[list(idx)], views, c.look, self.rng, detector=c.detector,
                              downscale=c.downscale, methods=methods, refine=c.refine,
                              keep=frozenset(i - self.done for i in idx if i in self.keep))
             rpy = combined(res, c.small_tilt, c.fallback)[0] if est == "paper" else res.rpy[est]
             self.est[self.done:self.done + n] = rpy
+            if self.s.landing.pnp != "none":
+                self.pnp[self.done:self.done + n] = res.rpy[self.s.landing.pnp]
             self.views.extend(views)
             self.images.update({self.done + i: img for i, img in res.images.items()})
             self.done += n

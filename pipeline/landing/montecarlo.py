@@ -11,6 +11,7 @@ import numpy as np
 
 from pipeline.landing.experiment import Outcome, Setup, Worker, forecast_errors, horizon, run_sea
 from pipeline.landing.stats import mean, p95, wilson
+from pipeline.rig.kinematics import wrap_angle
 
 CAUSES = ("estimation", "forecast", "tracking", "other")
 _WORKER: Worker | None = None
@@ -32,7 +33,10 @@ def _sea(args: tuple[int, bool, frozenset[int]]) -> dict[str, Any]:
     w = _WORKER
     assert w is not None
     d, stream, outs, causes = run_sea(w, seed, keep)
-    res: dict[str, Any] = {"rows": [_row(seed, o, causes.get(p)) for p, o in outs.items()]}
+    n = stream.done
+    errors = {name: wrap_angle(e[:n, :2] - stream.true_rpy[:n, :2]) for name, e in
+              (("estimator", stream.est), ("pnp", stream.pnp))}
+    res: dict[str, Any] = {"rows": [_row(seed, o, causes.get(p)) for p, o in outs.items()], "errors": errors}
     if detail:
         res["detail"] = {"seed": seed, "t": d.t, "x": d.x, "ref_pose": d.ref.pose, "tau": d.tau, "noise": d.noise,
                          "centre": d.centre, "frames_t": stream.t[:stream.done], "est": stream.est[:stream.done],
@@ -78,14 +82,33 @@ def compare_forecasts(setup: Setup, seeds: list[int], processes: int) -> dict[st
     return out
 
 
-def run(setup: Setup, processes: int) -> tuple[list[dict[str, Any]], dict[str, Any]]:
-    """Every sea (parallel): the per-landing rows and the first sea's detail (timeline, MCAP)."""
+def run(setup: Setup, processes: int) -> tuple[list[dict[str, Any]], dict[str, Any], dict[str, Any]]:
+    """Every sea (parallel): the per-landing rows, the first sea's detail (timeline, MCAP) and the RMS error of
+    the estimator and of landing.pnp on every rendered frame (estimation_errors)."""
     L = setup.landing
     seeds = [L.seed + i for i in range(L.landings)]
     keep = frozenset(range(0, 5 * L.output.mcap_frames, 5))
     res = _map(setup, _sea, [(s, i == 0, keep if i == 0 else frozenset()) for i, s in enumerate(seeds)], processes)
     rows = [r for x in res for r in x["rows"]]
-    return rows, res[0]["detail"]
+    return rows, res[0]["detail"], estimation_errors([x["errors"] for x in res], L.estimator, L.pnp)
+
+
+def estimation_errors(errors: list[dict[str, np.ndarray]], estimator: str, pnp: str) -> dict[str, Any]:
+    """RMS roll and pitch error (deg) of the estimator and the PnP alternative over the frames both gave an
+    estimate on (a frame either declined is left out of both), the frames each declined."""
+    est = np.vstack([e["estimator"] for e in errors])
+    alt = np.vstack([e["pnp"] for e in errors])
+    ok_e, ok_p = np.all(np.isfinite(est), axis=1), np.all(np.isfinite(alt), axis=1)
+    both = ok_e & ok_p
+    out: dict[str, Any] = {"frames": len(est), "common_frames": int(both.sum())}
+    for name, e, ok in ((estimator, est, ok_e), (pnp, alt, ok_p)):
+        if name == "none":
+            continue
+        rms = np.degrees(np.sqrt(np.mean(e[both] ** 2, axis=0))) if both.any() else [None, None]
+        out[name] = {
+            "roll_rms_deg": None if rms[0] is None else float(rms[0]),
+            "pitch_rms_deg": None if rms[1] is None else float(rms[1]), "declined_frames": int((~ok).sum())}
+    return out
 
 
 def summary(rows: list[dict[str, Any]], policies: list[str]) -> dict[str, Any]:

@@ -26,10 +26,11 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from pipeline.engine.artifacts import load_json
+from pipeline.landing.pool import pooled
 from pipeline.report.doc import Code, Details, Document, Figure, Heading, Link, Para, Table, Tag, anchor
 from pipeline.report.paper import PAPER_DIR, Comparison, PaperRow, applies, compare, load_paper, paper_file
-from pipeline.report.rundir import RunInfo, StageRun, is_run_dir, read_run, read_yaml
 from pipeline.report.run_report import STATUS_CLASS, status_counts
+from pipeline.report.rundir import RunInfo, StageRun, is_run_dir, read_run, read_yaml
 from pipeline.report.values import flatten, fmt, fmt_signed, is_number, lookup
 from pipeline.report.write import write_document
 
@@ -282,7 +283,7 @@ def stage_figure(stage: str, rows: list[PaperRow], runs: list[tuple[Job, StageRu
     fig, axes = plt.subplots(nrows, cols, figsize=(3.6 * cols, 2.8 * nrows), squeeze=False)
     names = [labels[j.num] for j, _ in runs]
     x = np.arange(len(runs))
-    for ax, metric in zip(axes.flat, metrics):
+    for ax, metric in zip(axes.flat, metrics, strict=False):
         ours = [float(v) if is_number(v := lookup(st.metrics, metric)) else np.nan for _, st in runs]
         paper = [r.paper if (r := _paper_for(rows, metric, st.metrics or {})) is not None else np.nan
                  for _, st in runs]
@@ -302,6 +303,22 @@ def stage_figure(stage: str, rows: list[PaperRow], runs: list[tuple[Job, StageRu
 
 
 # --- the document -----------------------------------------------------------------------------------
+def landing_pooled(pool: dict[str, Any]) -> list[Any]:
+    """The landing experiment's Monte Carlo pooled over the jobs (pipeline.landing.pool): one row per policy."""
+    rows = [[p, str(m["landings"]), str(m["successes"]),
+             f"{fmt(m['success_pct'])} ({fmt(m['success_ci95_pct'][0])}–{fmt(m['success_ci95_pct'][1])})",
+             fmt(m["wait_mean_s"]), fmt(m["wait_p95_s"]), fmt(m["predicted_success_pct"]),
+             ", ".join(f"{c} {n}" for c, n in m["failures_by_cause"].items() if n) or "—"]
+            for p, m in pool["policies"].items()]
+    dup = pool["duplicate_seas"]
+    return [Heading(3, "Landings pooled over the jobs", "landing-pooled"),
+            Para([f"{pool['seas']} seas from {pool['jobs']} job(s), each sea once"
+                  + (f" (in more than one job, counted once: seas {', '.join(map(str, dup))})" if dup else "")]),
+            Table(["policy", "landings", "successes", "success % (95 % Wilson)", "mean wait (s)", "p95 wait (s)",
+                   "predicted success %", "failures by cause"], rows,
+                  caption="landing: every job's landings.parquet as one Monte Carlo")]
+
+
 def jobs_table(sweep: Sweep, swept: list[str]) -> Table:
     slurm = any(j.slurm for j in sweep.jobs)
     rows = []
@@ -373,6 +390,9 @@ def build_sweep_document(sweep: Sweep, paper_dir: Path, plots_dir: Path) -> tupl
                            "per configuration of the sweep", f"figures/sweep/{name}"))
             summary["pivots"].append({"stage": stage, "source": p.source, "columns": p.columns,
                                       "cells": len(p.paper), "computed": len(comps)})
+        if stage == "landing":
+            summary["landing"] = pooled([st.dir for _, st in runs])
+            doc.add(*landing_pooled(summary["landing"]))
         doc.add(stage_table(stage, rows, runs, labels))
         fig = stage_figure(stage, rows, runs, labels, plots_dir / f"{anchor(stage)}_jobs.png")
         if fig is not None:

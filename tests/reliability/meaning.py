@@ -221,6 +221,7 @@ LANDING = Meaning(rules={"name": "str", "mass_kg": "num >=0", "time_s": "num >=0
                          # the drone-landing experiment (stage landing, pipeline/landing/)
                          "policies": "any", "landings": "int >=1", "seed": "int >=0", "plant": "str choice=ideal",
                          "estimator": "str choice=paper|fitEllipse|fitEllipseDirect|ippe|sqpnp", "after_s": "num >0",
+                         "pnp": "str choice=ippe|sqpnp|none",
                          "processes": "int >=1", "hover": "any", "hover.start_s": "num >=0",
                          "hover.max_wait_s": "num >0", "hover.altitude_m": "num >0", "hover.noise_m": "num >=0",
                          "hover.noise_time_s": "num >0", "markers": "any", "markers.circle_diameter_m": "num >0",

@@ -2,11 +2,14 @@
 hydro stage), a 4 s wait, a quarter-resolution camera, one process."""
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pandas as pd
 import pytest
 
-from tests.helpers import cli_error, metrics, read_mcap, run_once
+from pipeline.landing.pool import pooled
+from tests.helpers import cli_error, metrics, read_mcap, run_in_process, run_once
 
 TINY = ("experiment=drone_landing", "trajectory=perry_ss6_paper", "landing.landings=2", "landing.processes=1",
         "landing.hover.max_wait_s=4", "landing.forecast.compare_seas=1", "landing.forecast.model=spectral",
@@ -32,6 +35,10 @@ def test_metrics_contract(landing_run):
     assert m["limits"]["vz_m_s"] == pytest.approx(0.02) and m["limits"]["lateral_m"] == pytest.approx(0.01)
     assert m["payload"] == "rigid" and m["plant"] == "ideal"
     assert m["forecast"]["used"] == "spectral"
+    est = m["estimation"]                       # the Chapter 5 estimator and SQPnP on the same rendered frames
+    assert est["common_frames"] > 0 and est["common_frames"] <= est["frames"]
+    for name in ("paper", "sqpnp"):
+        assert 0.0 < est[name]["roll_rms_deg"] < 1.0 and 0.0 < est[name]["pitch_rms_deg"] < 1.0
 
 
 def test_oracle_is_never_worse_on_the_same_seas(landing_run):
@@ -74,3 +81,17 @@ def test_mcap_scene_and_frames(landing_run):
 def test_bad_input_is_one_line_naming_the_key(override, key, tmp_path):
     line = cli_error(*TINY, override, cache_dir=tmp_path / "cache")
     assert line.startswith(f"{key}:"), line
+
+
+@pytest.mark.slow
+def test_a_multirun_over_the_seed_pools_to_the_single_run(landing_run, tmp_path_factory):
+    """-m landing.seed=0,1 landing.landings=1: two jobs of one sea each; the sweep report's pooled landings are the
+    single two-sea run's metrics (every sea reproduced by its seed)."""
+    base = tmp_path_factory.mktemp("landing_sweep")
+    run_in_process(*TINY, "landing.landings=1", "landing.seed=0,1", cache_dir=base / "cache", run_dir=base / "sweep",
+                   multirun=True, check=True)
+    pool = pooled([base / "sweep" / str(job) / "landing" for job in (0, 1)])
+    assert pool["seas"] == 2 and pool["jobs"] == 2 and pool["duplicate_seas"] == []
+    single = metrics(landing_run.parent, "landing")["policies"]
+    assert json.loads(json.dumps(pool["policies"])) == single        # as metrics.json holds them
+    assert "Landings pooled over the jobs" in (base / "sweep" / "report" / "report.md").read_text()
