@@ -159,6 +159,10 @@ class Landing:
             require(p in POLICIES, "landing.policies", f"unknown policy {p!r}; choose from {', '.join(POLICIES)}")
         require(len(self.policies) > 0 and len(set(self.policies)) == len(self.policies), "landing.policies",
                 f"must list distinct policies, got {list(self.policies)}")
+        require(self.plant != "twin", "landing.plant",
+                "twin is not available for the landing yet: the twin (pipeline.sensing.hardware.run_plant) starts "
+                "homed at rest and carries a landing only as a point mass m(t), not the rigid drone's impact state; "
+                "use ideal")
         require(self.plant in PLANTS, "landing.plant", f"must be one of {', '.join(PLANTS)}; got {self.plant!r}")
         require(self.estimator in ESTIMATORS, "landing.estimator",
                 f"must be one of {', '.join(ESTIMATORS)}; got {self.estimator!r}")

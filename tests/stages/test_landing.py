@@ -77,6 +77,7 @@ def test_mcap_scene_and_frames(landing_run):
     ("landing.full_scale.roll_deg=0", "landing.full_scale.roll_deg"),
     ("landing.hover.altitude_m=0.05", "landing.hover.altitude_m"),
     ("landing.hover.max_wait_s=60", "landing.descent.time_s"),
+    ("landing.plant=twin", "landing.plant"),
 ])
 def test_bad_input_is_one_line_naming_the_key(override, key, tmp_path):
     line = cli_error(*TINY, override, cache_dir=tmp_path / "cache")
