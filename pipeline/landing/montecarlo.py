@@ -8,6 +8,7 @@ from dataclasses import asdict, replace
 from typing import Any
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from pipeline.landing.experiment import Outcome, Setup, Worker, forecast_errors, horizon, run_sea
 from pipeline.landing.stats import mean, p95, wilson
@@ -19,6 +20,7 @@ _WORKER: Worker | None = None
 
 def _init(setup: Setup) -> None:
     global _WORKER
+    threadpool_limits(1)      # one BLAS thread per worker: the small matrices of a frame gain nothing from more
     _WORKER = Worker(setup)
 
 
@@ -56,8 +58,9 @@ def _errors(seed: int) -> dict[str, np.ndarray]:
 
 def _map(setup: Setup, fn: Any, items: list, processes: int) -> list:
     if processes <= 1 or len(items) <= 1:
-        _init(setup)
-        return [fn(i) for i in items]
+        with threadpool_limits(1):
+            _init(setup)
+            return [fn(i) for i in items]
     with mp.get_context("fork").Pool(min(processes, len(items)), initializer=_init, initargs=(setup,)) as pool:
         return pool.map(fn, items, chunksize=1)
 
