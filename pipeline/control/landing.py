@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING, Any, ClassVar
 from omegaconf import MISSING
 
 from pipeline.engine.fields import setting
-from pipeline.errors import ConfigError, non_negative, positive, require
+from pipeline.errors import ConfigError, in_range, non_negative, positive, require
 
 if TYPE_CHECKING:
     from pipeline.rig.geometry import Rig
@@ -25,6 +25,8 @@ PLANTS = ("ideal",)
 """The plant the rig is simulated on in the drone-landing experiment (a twin plant can be added here)."""
 ESTIMATORS = ("paper", "fitEllipse", "fitEllipseDirect", "ippe", "sqpnp")
 """pipeline.vision.methods.METHODS (kept here as names: this module imports no OpenCV)."""
+PNP = ("ippe", "sqpnp", "none")
+"""The PnP alternatives the landing measures beside the estimator (none: not run)."""
 
 
 @dataclass
@@ -91,7 +93,8 @@ class Forecast:
     model: str = MISSING               # auto | ar | spectral
     order: int = MISSING               # states p of both models: AR order, 2 x the spectral model's oscillators
     measurement_std_deg: float = MISSING   # the camera estimate's error std the Kalman filter assumes
-    z: float = MISSING                 # descend when |forecast| + z sigma is within the limits (pipeline.landing)
+    level: float = MISSING             # predictive descends when the predicted P(all touchdown limits hold) >= level
+    samples: int = MISSING             # sample paths of the forecast the touchdown probability is counted over
     ar_min_frames: int = MISSING       # frames of history before the online AR model is fitted
     compare_seas: int = MISSING        # seas (the first ones) whose full hover record scores ar vs spectral
     spectral_seed: int = MISSING       # the sea seed whose component amplitudes (no phases) give the spectral model
@@ -124,6 +127,7 @@ class Landing:
     seed: int = MISSING                # the first sea seed (replaces trajectory.seed); landing i uses seed + i
     plant: str = MISSING               # the plant the rig runs on: ideal
     estimator: str = MISSING           # the camera estimator (pipeline.vision.methods); camera.fallback at small tilt
+    pnp: str = MISSING                 # PnP run on the same frames beside it, its error measured: ippe | sqpnp | none
     after_s: float = MISSING           # simulated time after touchdown (tension and platform-error checks)
     processes: int = setting()         # worker processes of the Monte Carlo (cannot change a result)
     hover: Hover = field(default_factory=Hover)
@@ -156,12 +160,18 @@ class Landing:
             require(p in POLICIES, "landing.policies", f"unknown policy {p!r}; choose from {', '.join(POLICIES)}")
         require(len(self.policies) > 0 and len(set(self.policies)) == len(self.policies), "landing.policies",
                 f"must list distinct policies, got {list(self.policies)}")
+        require(self.plant != "twin", "landing.plant",
+                "twin is not available for the landing yet: the twin (pipeline.sensing.hardware.run_plant) starts "
+                "homed at rest and carries a landing only as a point mass m(t), not the rigid drone's impact state; "
+                "use ideal")
         require(self.plant in PLANTS, "landing.plant", f"must be one of {', '.join(PLANTS)}; got {self.plant!r}")
         require(self.estimator in ESTIMATORS, "landing.estimator",
                 f"must be one of {', '.join(ESTIMATORS)}; got {self.estimator!r}")
+        require(self.pnp in PNP, "landing.pnp", f"must be one of {', '.join(PNP)}; got {self.pnp!r}")
         require(self.forecast.model in FORECASTS, "landing.forecast.model",
                 f"must be one of {', '.join(FORECASTS)}; got {self.forecast.model!r}")
-        for key in ("landings", "processes", "forecast.order", "forecast.ar_min_frames", "forecast.compare_seas"):
+        for key in ("landings", "processes", "forecast.order", "forecast.ar_min_frames", "forecast.compare_seas",
+                    "forecast.samples"):
             v = _get(d, key)
             require(isinstance(v, int) and not isinstance(v, bool) and v >= 1, f"landing.{key}",
                     f"must be an integer >= 1, got {v!r}")
@@ -173,7 +183,8 @@ class Landing:
                  "markers.circle_diameter_m", "markers.marker_diameter_m", "descent.time_s", "descent.flare_m",
                  "descent.touchdown_speed_m_s", "gear.stiffness_n_m",
                  "gear.damping_n_s_m", "forecast.measurement_std_deg", "output.mcap_rate_hz")
-        non_negative(d, GROUP, "hover.start_s", "hover.noise_m", "forecast.z")
+        non_negative(d, GROUP, "hover.start_s", "hover.noise_m")
+        in_range(d, GROUP, "forecast.level", 0.0, 1.0)
         for key in ("roll_deg", "pitch_deg", "vz_m_s", "lateral_m"):   # no deck attitude meets a limit <= 0
             positive(d, GROUP, f"full_scale.{key}")
         require(self.forecast.order < self.forecast.ar_min_frames, "landing.forecast.ar_min_frames",

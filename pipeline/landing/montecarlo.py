@@ -8,9 +8,11 @@ from dataclasses import asdict, replace
 from typing import Any
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from pipeline.landing.experiment import Outcome, Setup, Worker, forecast_errors, horizon, run_sea
 from pipeline.landing.stats import mean, p95, wilson
+from pipeline.rig.kinematics import wrap_angle
 
 CAUSES = ("estimation", "forecast", "tracking", "other")
 _WORKER: Worker | None = None
@@ -18,6 +20,7 @@ _WORKER: Worker | None = None
 
 def _init(setup: Setup) -> None:
     global _WORKER
+    threadpool_limits(1)      # one BLAS thread per worker: the small matrices of a frame gain nothing from more
     _WORKER = Worker(setup)
 
 
@@ -32,7 +35,10 @@ def _sea(args: tuple[int, bool, frozenset[int]]) -> dict[str, Any]:
     w = _WORKER
     assert w is not None
     d, stream, outs, causes = run_sea(w, seed, keep)
-    res: dict[str, Any] = {"rows": [_row(seed, o, causes.get(p)) for p, o in outs.items()]}
+    n = stream.done
+    errors = {name: wrap_angle(e[:n, :2] - stream.true_rpy[:n, :2]) for name, e in
+              (("estimator", stream.est), ("pnp", stream.pnp))}
+    res: dict[str, Any] = {"rows": [_row(seed, o, causes.get(p)) for p, o in outs.items()], "errors": errors}
     if detail:
         res["detail"] = {"seed": seed, "t": d.t, "x": d.x, "ref_pose": d.ref.pose, "tau": d.tau, "noise": d.noise,
                          "centre": d.centre, "frames_t": stream.t[:stream.done], "est": stream.est[:stream.done],
@@ -52,8 +58,9 @@ def _errors(seed: int) -> dict[str, np.ndarray]:
 
 def _map(setup: Setup, fn: Any, items: list, processes: int) -> list:
     if processes <= 1 or len(items) <= 1:
-        _init(setup)
-        return [fn(i) for i in items]
+        with threadpool_limits(1):
+            _init(setup)
+            return [fn(i) for i in items]
     with mp.get_context("fork").Pool(min(processes, len(items)), initializer=_init, initargs=(setup,)) as pool:
         return pool.map(fn, items, chunksize=1)
 
@@ -78,14 +85,33 @@ def compare_forecasts(setup: Setup, seeds: list[int], processes: int) -> dict[st
     return out
 
 
-def run(setup: Setup, processes: int) -> tuple[list[dict[str, Any]], dict[str, Any]]:
-    """Every sea (parallel): the per-landing rows and the first sea's detail (timeline, MCAP)."""
+def run(setup: Setup, processes: int) -> tuple[list[dict[str, Any]], dict[str, Any], dict[str, Any]]:
+    """Every sea (parallel): the per-landing rows, the first sea's detail (timeline, MCAP) and the RMS error of
+    the estimator and of landing.pnp on every rendered frame (estimation_errors)."""
     L = setup.landing
     seeds = [L.seed + i for i in range(L.landings)]
     keep = frozenset(range(0, 5 * L.output.mcap_frames, 5))
     res = _map(setup, _sea, [(s, i == 0, keep if i == 0 else frozenset()) for i, s in enumerate(seeds)], processes)
     rows = [r for x in res for r in x["rows"]]
-    return rows, res[0]["detail"]
+    return rows, res[0]["detail"], estimation_errors([x["errors"] for x in res], L.estimator, L.pnp)
+
+
+def estimation_errors(errors: list[dict[str, np.ndarray]], estimator: str, pnp: str) -> dict[str, Any]:
+    """RMS roll and pitch error (deg) of the estimator and the PnP alternative over the frames both gave an
+    estimate on (a frame either declined is left out of both), the frames each declined."""
+    est = np.vstack([e["estimator"] for e in errors])
+    alt = np.vstack([e["pnp"] for e in errors])
+    ok_e, ok_p = np.all(np.isfinite(est), axis=1), np.all(np.isfinite(alt), axis=1)
+    both = ok_e & ok_p
+    out: dict[str, Any] = {"frames": len(est), "common_frames": int(both.sum())}
+    for name, e, ok in ((estimator, est, ok_e), (pnp, alt, ok_p)):
+        if name == "none":
+            continue
+        rms = np.degrees(np.sqrt(np.mean(e[both] ** 2, axis=0))) if both.any() else [None, None]
+        out[name] = {
+            "roll_rms_deg": None if rms[0] is None else float(rms[0]),
+            "pitch_rms_deg": None if rms[1] is None else float(rms[1]), "declined_frames": int((~ok).sum())}
+    return out
 
 
 def summary(rows: list[dict[str, Any]], policies: list[str]) -> dict[str, Any]:
@@ -112,9 +138,14 @@ def summary(rows: list[dict[str, Any]], policies: list[str]) -> dict[str, Any]:
                   "platform_error_after_p95_deg": p95(col("platform_err_deg")),
                   "estimation_error_at_decision_rms_deg": _rms(np.c_[col("est_err_roll_deg"),
                                                                       col("est_err_pitch_deg")]),
+                  "predicted_success_pct": _pct(mean(col("p_decide"))),
                   "failures_by_cause": {c: sum(x["cause"] == c for x in failed) for c in CAUSES},
                   "failed_checks": dict(sorted(checks.items()))}
     return out
+
+
+def _pct(p: float | None) -> float | None:
+    return None if p is None else 100.0 * p
 
 
 def _rms(e: np.ndarray) -> float | None:
