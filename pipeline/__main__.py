@@ -128,6 +128,7 @@ def main() -> None:
     logging.captureWarnings(True)  # numpy's RuntimeWarnings go to the run log, not to stderr beside the error
     config.register()
     signal.signal(signal.SIGINT, interrupt.on_sigint)
+    sys.unraisablehook = interrupt.unraisable
     try:
         app()
         interrupt.check()  # a Ctrl-C swallowed after the last stage's check (e.g. in the report)

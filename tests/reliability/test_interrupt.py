@@ -241,3 +241,19 @@ def test_interrupt_swallowed_mid_stage_keeps_the_stage_out_of_the_cache(tmp_path
     monkeypatch.undo()
     assert run_in_process("stages=[calibration]", cache_dir=cache, run_dir=tmp_path / "again").returncode == 0
     assert len(harness.entries(cache, "calibration")) == 1
+
+
+def test_an_interrupt_python_cannot_raise_prints_no_traceback():
+    """A Ctrl-C that lands in a ``__del__`` or weakref callback (run by the garbage collector) is printed by default
+    as 'Exception ignored in ...' plus a traceback beside the one-line error; the run's hook keeps that one silent
+    (interrupt.SIGNALS stops the run) and prints any other unraisable exception as before."""
+    import subprocess
+    import sys
+
+    from tests.helpers import ROOT
+
+    code = ("import sys\nfrom pipeline.engine import interrupt\nsys.unraisablehook = interrupt.unraisable\n"
+            "class A:\n    def __init__(self, e): self.e = e\n    def __del__(self): raise self.e\n"
+            "A(KeyboardInterrupt())\nA(ValueError('other'))\n")
+    err = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=60).stderr
+    assert "KeyboardInterrupt" not in err and "ValueError: other" in err, err
