@@ -14,7 +14,6 @@ built in a temporary directory and renamed into place when complete, under a fil
 from __future__ import annotations
 
 import ast
-import copy
 import dataclasses
 import errno
 import functools
@@ -260,8 +259,7 @@ class StageConfig:
         try:
             return self._groups[name]
         except KeyError:
-            raise ConfigError(f"{name}: stage {self._stage!r} reads it but does not declare it in @stage(reads=...)"
-                              ) from None
+            raise undeclared(name, self._stage) from None
 
     def __contains__(self, name: str) -> bool:
         return name in self._groups
@@ -288,11 +286,16 @@ def view(cfg: DictConfig, st: Stage) -> StageConfig:
     return StageConfig(st.name, groups, plain)
 
 
+def undeclared(key: str, stage: str) -> ConfigError:
+    """The one-line error of a stage reading ``key`` that its ``@stage(reads=...)`` (so its cache key) leaves out."""
+    return ConfigError(f"{key}: stage {stage!r} reads it but does not declare it in @stage(reads=...)")
+
+
 class Unread:
-    """A field of a typed group that the stage does not declare: any use of it raises the one-line error."""
+    """A field of a typed group that the stage does not declare: any use of it raises :func:`undeclared`."""
 
     def __init__(self, key: str, stage: str) -> None:
-        self._error = ConfigError(f"{key}: stage {stage!r} reads it but does not declare it in @stage(reads=...)")
+        self._error = undeclared(key, stage)
 
     def __getattr__(self, name: str) -> Any:
         raise self._error
@@ -316,11 +319,10 @@ def _partial(obj: Any, group: str, st: Stage) -> Any:
     if deep:
         raise ConfigError(f"{deep[0]}: stage {st.name!r} declares a key below a field of the typed group {group!r}; "
                           f"declare the field ({group}.{deep[0].split('.')[1]})")
-    out = copy.copy(obj)
-    for f in dataclasses.fields(obj):
+    for f in dataclasses.fields(obj):     # obj is the view's own (built for it): set its unread fields in place
         if f.name not in read:
-            object.__setattr__(out, f.name, Unread(f"{group}.{f.name}", st.name))
-    return out
+            object.__setattr__(obj, f.name, Unread(f"{group}.{f.name}", st.name))
+    return obj
 
 
 @functools.cache
