@@ -145,5 +145,21 @@ def main() -> None:
         sys.exit(2)
 
 
+def exit_interrupted() -> None:
+    """Leave with status 130 (128 + SIGINT) whatever the interpreter's shutdown would do: after a Ctrl-C that a C
+    extension took mid-call, CPython at times ends the process by SIGINT (status -2) although ``sys.exit(130)`` was
+    raised (seen once in ~10 interrupted runs). Logs and streams are flushed first; every stage's ``finally`` (its
+    temporary cache entry removed) has already run."""
+    logging.shutdown()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(130)
+
+
 if __name__ == "__main__":
-    main()
+    try:
+        main()
+    except SystemExit as exc:
+        if exc.code == 130:   # an in-process caller of main() (the tests) gets the SystemExit itself
+            exit_interrupted()
+        raise
