@@ -13,6 +13,16 @@ name: ideal
 kind: ideal
 update_hz: []               # interface rates of the twin (unused on the ideal plant: each controller runs at its own rate)
 state_source: encoder       # twin only
+mocap:                      # twin, state_source=mocap (pipeline/control/mocap.py). The seed tracked five markers on the
+                            #   platform with three cameras (§4.2.4, Fig. 4.14) and gives no rate, latency or noise:
+  rate_hz: 100.0            # ASSUMED: a small three-camera system; also the twin's loop rate (frames on its ticks)
+  latency_s: 0.01           # ASSUMED: one frame; a ten-camera Qualisys system measured 6-7 ms at 200 Hz, "a fraction
+                            #   over one frame" (ETH Zurich, qualisys.com/news/real-time-latency-tests-...-eth-zurich)
+  position_sigma_m: 2.0e-4  # ASSUMED: between a Vicon's static variability < 0.025 mm and its dynamic error < 2 mm
+                            #   (Merriaux et al., Sensors 17(7):1591, 2017), for three cameras rather than many
+  rotation_sigma_rad: 4.0e-3  # ASSUMED: position_sigma_m over the markers' ~5 cm radius on the 0.10 m platform
+  velocity_frames: 5        # velocity = slope of the line fit to the last 5 frames (40 ms at 100 Hz)
+  seed: 0                   # the mocap noise draws
 preview: false              # twin only
 step_amplitude_n: 4.0       # twin only: the actuator identification's desired-tension step (N), within 2-30 N at home
 step_duration_s: 3.0        # twin only: record of each step response (s)

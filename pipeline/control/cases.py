@@ -8,7 +8,7 @@ largest excess, the commanded tensions' total variation Σ_k Σ_i |τ_i(k+1) −
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import asdict, dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -21,6 +21,7 @@ from pipeline.control.factory import make_controller
 from pipeline.control.figures import step_response_figure
 from pipeline.control.lag_model import LagModel
 from pipeline.control.landing import Landing
+from pipeline.control.mocap import Mocap
 from pipeline.control.mpc import Mpc
 from pipeline.control.plant import Plant, PlatformModel
 from pipeline.control.plant_config import PlantConfig
@@ -38,6 +39,9 @@ from pipeline.sensing.twin import TwinParams
 
 SPEED_BOUND_GRID_S = 0.05
 """The grid of the motor-speed bound (actuator.speed_bound): S* 0.00832 at 0.05 s, 0.00834 at 0.1 s on periodic."""
+MOCAP_STREAM = 1
+"""The motion capture draws from stream 1 of plant.mocap.seed (engine rng(seed, stream)): apart from the twin's draws
+of sensors.seed even when the two seeds are equal."""
 DOFS = ("surge_m", "sway_m", "heave_m", "roll_deg", "pitch_deg", "yaw_deg")
 
 
@@ -84,20 +88,20 @@ def ideal_case(sim: SimResult, ref: Reference, rig: Rig, stick: np.ndarray, para
 def twin_case(rig: Rig, model: PlatformModel, dyn: TwinDynamics, twin: TwinParams, loadcells: LoadCellArray,
               params: config.Controller, hz: float, source: str, preview_s: float, ref: Reference,
               landing: Landing | None, stick: np.ndarray, rng: np.random.Generator,
-              lag: LagModel | None = None) -> tuple[dict, PlantRun]:
+              lag: LagModel | None = None, mocap: Mocap | None = None) -> tuple[dict, PlantRun]:
     """One controller on the twin at interface rate ``hz`` (pipeline/control/twin_loop.py), the drone landing
     unannounced as a point mass at landing.time_s; its scores and the run. ``lag``: an MPC predicts through this
-    actuator model (pipeline/control/lag_model.py)."""
+    actuator model (pipeline/control/lag_model.py); ``mocap``: the motion capture of ``source`` mocap."""
     at = at_rate(params, hz)
     controller = Mpc(model, at, actuator=lag) if lag is not None and isinstance(at, config.Mpc) else \
         make_controller(at, rig, model)
     controller.reset()
     controller.preview(ref)
-    feedback = RigFeedback(controller, model, twin, ref, source, preview_s)
+    feedback = RigFeedback(controller, model, twin, ref, source, preview_s, mocap)
     mass = None if landing is None else (lambda t: rig.mass + (landing.mass_kg if t >= landing.time_s - 1e-12
                                                                  else 0.0))
     res = run_plant(rig, model, dyn, [replace(twin, update_hz=hz)], [loadcells], feedback, ref.t, ref.stacked, [rng],
-                    mass=mass)
+                    mass=mass, observe=feedback.observe if mocap is not None else None)
     err = pose_error(res.pose[0], res.pose_ref)
     cmd = np.array([res.desired[0, int(np.argmin(np.abs(res.t - t)))] for t in feedback.t])
     est = np.array(feedback.estimate)[:, :6] - np.array(feedback.truth)[:, :6]
@@ -128,11 +132,13 @@ def ideal_cases(compare: dict[str, config.Controller], own: config.Controller, o
 def twin_cases(compare: dict[str, config.Controller], rates: list[float], source: str, previews: list[float],
                rig: Rig, model: PlatformModel, dyn: TwinDynamics, twin: TwinParams, loadcells: LoadCellArray,
                ref: Reference, landing: Landing | None, stick: np.ndarray, rng: Callable[[], np.random.Generator],
-               lag: LagModel | None = None) -> tuple[list[dict], dict[str, tuple[np.ndarray, np.ndarray]]]:
+               lag: LagModel | None = None, mocap: Callable[[], Mocap] | None = None,
+               ) -> tuple[list[dict], dict[str, tuple[np.ndarray, np.ndarray]]]:
     """Every compared controller on the twin at every interface rate, without and with each preview, and an MPC
     also predicting through the actuator model ``lag`` (label "… actuators"; no preview: it models the delay); a
     controller that cannot be built at a rate (e.g. the MPC's DARE at 1 Hz) gets a case with its ``error`` instead
-    of scores. ``rng()`` gives each case the same noise draws."""
+    of scores. ``rng()`` gives each case the same noise draws, ``mocap()`` (state source mocap) its motion capture
+    with the same draws."""
     out, traces = [], {}
     for name, params in compare.items():
         for hz in rates:
@@ -143,7 +149,7 @@ def twin_cases(compare: dict[str, config.Controller], rates: list[float], source
                          + (" actuators" if model_lag is not None else ""))
                 try:
                     case, res = twin_case(rig, model, dyn, twin, loadcells, params, hz, source, preview, ref,
-                                          landing, stick, rng(), model_lag)
+                                          landing, stick, rng(), model_lag, mocap() if mocap else None)
                 except (ConfigError, np.linalg.LinAlgError) as exc:
                     out.append({"case": label, "controller": params.name, "plant": "twin", "interface_hz": hz,
                                 "state_source": source, "preview_s": preview, "actuator_model": model_lag is not None,
@@ -166,9 +172,11 @@ class Comparison:
 
 
 def twin_study(pcfg: PlantConfig, plant: TwinPlant, model: PlatformModel, ref: Reference, landing: Landing | None,
-               stick: np.ndarray, sensors: str, seed: int, rng: Callable[[], np.random.Generator]) -> Comparison:
+               stick: np.ndarray, sensors: str, seed: int, rng: Callable[[], np.random.Generator],
+               mocap_rng: Callable[[], np.random.Generator]) -> Comparison:
     """plant=twin: the actuator model from the twin's step responses (metrics, figure), then every compared
-    controller on the twin (:func:`twin_cases`); ``sensors`` the sensors option's name, ``seed`` its seed."""
+    controller on the twin (:func:`twin_cases`); ``sensors`` the sensors option's name, ``seed`` its seed,
+    ``mocap_rng()`` the motion capture's draws (state_source mocap)."""
     rig, twin = model.rig, plant.base
     test = actuator.step_test(rig, model, plant.dyn, twin, plant.loadcells, pcfg.step_amplitude_n,
                               pcfg.step_duration_s, seed)
@@ -183,23 +191,25 @@ def twin_study(pcfg: PlantConfig, plant: TwinPlant, model: PlatformModel, ref: R
                f"solid, {test.amplitudes[1]:g} N dotted, along null(J)) and the fitted lag + delay (dashed)")
     cases, traces = twin_cases(pcfg.compare, list(pcfg.update_hz), pcfg.state_source,
                                [0.0, lag] if pcfg.preview else [0.0], rig, model, plant.dyn, twin, plant.loadcells,
-                               ref, landing, stick, rng, act.lag_model())
+                               ref, landing, stick, rng, act.lag_model(),
+                               (lambda: Mocap(pcfg.mocap, mocap_rng())) if pcfg.mocap_used else None)
     per_cable = {k: getattr(act, k).tolist() for k in ("delay_s", "time_constant_s", "gain", "slew_n_s")}
     drive = actuator.drive_limit(rig, twin, ref.pose, ref.t, test.baseline[0])
     drive["speed_bound"] = actuator.speed_bound(rig, ref.pose, ref.t, stick, twin.motor.max_cable_speed,
                                                 SPEED_BOUND_GRID_S)
     rate = act.realised_rate_max(rig.tension_max - rig.tension_min)
+    seen = {"state_source": pcfg.state_source, **({"mocap": asdict(pcfg.mocap)} if pcfg.mocap_used else {})}
     return Comparison({"actuator_model": {**summary, "preview_s": lag, "per_cable": per_cable,
                                           "step_amplitudes_n": test.amplitudes.tolist(), "realised_rate_max_n_s": rate},
-                       "drive": drive,
-                       "sensors": sensors}, cases, traces, [("actuator_steps", fig, caption)])
+                       "drive": drive, "sensors": sensors, **seen}, cases, traces, [("actuator_steps", fig, caption)])
 
 
 def comparison(pcfg: PlantConfig, own: config.Controller, own_sim: SimResult, model: PlatformModel, ref: Reference,
                landing: Landing | None, twin: TwinPlant | None, sensors: SensorsConfig | None,
-               rng: Callable[[int], np.random.Generator]) -> Comparison:
+               rng: Callable[..., np.random.Generator]) -> Comparison:
     """Every compared controller on the ideal plant (:func:`ideal_cases`), then on ``twin`` if given
-    (:func:`twin_study`, the twin of ``sensors``, its draws from ``rng(sensors.seed)``); the run's own case's plant
+    (:func:`twin_study`, the twin of ``sensors``, its draws from ``rng(sensors.seed)``, the motion capture's from
+    ``rng(plant.mocap.seed, MOCAP_STREAM)``); the run's own case's plant
     keys and ``S_at_rest``, S of a platform that never moves (what doing nothing scores)."""
     rig = model.rig
     stick = yardstick.to_si(yardstick.load(pcfg.yardstick_file, pcfg.yardstick_trajectory,
@@ -213,7 +223,8 @@ def comparison(pcfg: PlantConfig, own: config.Controller, own_sim: SimResult, mo
     if twin is not None:
         assert sensors is not None, "a twin comes with its sensors config"
         seed = sensors.seed
-        study = twin_study(pcfg, twin, model, ref, landing, stick, sensors.name, seed, lambda: rng(seed))
+        study = twin_study(pcfg, twin, model, ref, landing, stick, sensors.name, seed, lambda: rng(seed),
+                           lambda: rng(pcfg.mocap.seed, MOCAP_STREAM))
         out["twin"] = study.metrics
         cases, traces, figures = cases + study.cases, {**traces, **study.traces}, study.figures
     out["cases"] = cases

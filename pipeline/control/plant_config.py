@@ -9,13 +9,13 @@ Values in conf/plant/*.yaml.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, Dict, List  # noqa: UP035 (tests/reliability/drawing.py keys on the typing names)
 
 from omegaconf import MISSING, DictConfig, OmegaConf
 
-from pipeline.control.config import TRAJECTORIES, Controller
-from pipeline.errors import ConfigError, positive, require
+from pipeline.control.config import TRAJECTORIES, Controller, Mpc
+from pipeline.errors import ConfigError, non_negative, positive, require
 
 GROUP = "plant"
 TYPES_ITS_CHILDREN = True
@@ -23,9 +23,11 @@ TYPES_ITS_CHILDREN = True
 _controller types them, so that an error names plant.compare.<name>.<key> (NESTED, one field of another group, does
 not cover a dict of them)."""
 PLANTS = ("ideal", "twin")
-STATE_SOURCES = ("encoder", "truth")
+STATE_SOURCES = ("encoder", "mocap", "truth")
 """encoder: the elastic FK pose of the encoder counts (pipeline/sensing/fk_estimate.py), velocity by differences;
-truth: the twin's true state (the most any state estimate could give)."""
+mocap: a motion-capture system (``plant.mocap``, pipeline/control/mocap.py): the true pose sampled at its rate, with
+its noise, delivered its latency later, velocity by a line fit over its last frames; truth: the twin's true state
+(the most any state estimate could give)."""
 
 
 def _controller(name: str, node: Any) -> Controller:
@@ -43,6 +45,18 @@ def _controller(name: str, node: Any) -> Controller:
 
 
 @dataclass
+class MocapConfig:
+    """plant.state_source=mocap: the motion-capture system the controller reads (pipeline/control/mocap.py)."""
+
+    rate_hz: float = MISSING              # frame rate (Hz); must divide sensors.loop_hz (frames fall on twin ticks)
+    latency_s: float = MISSING            # exposure to delivery (s); must be shorter than every MPC's horizon
+    position_sigma_m: float = MISSING     # white noise σ of the body position, each axis (m)
+    rotation_sigma_rad: float = MISSING   # white noise σ of the body rotation, each body axis (rad, a rotation vector)
+    velocity_frames: int = MISSING        # velocity: slope of the least-squares line through the last n frames (>= 2)
+    seed: int = MISSING                   # its noise draws (the same in every case)
+
+
+@dataclass
 class PlantConfig:
     """Plants, interface rates and state source of the control stage's comparison."""
 
@@ -51,7 +65,8 @@ class PlantConfig:
     compare: Dict[str, Any] = MISSING  # noqa: UP006      name -> controller config (config.KINDS), compared
                                           #   side by side; the option's defaults: /controller@compare.<name>: <option>
     update_hz: List[float] = MISSING      # noqa: UP006 twin: interface rates (Hz); must divide sensors.loop_hz
-    state_source: str = MISSING           # twin: what the controller sees, encoder | truth
+    state_source: str = MISSING           # twin: what the controller sees, encoder | mocap | truth
+    mocap: MocapConfig = field(default_factory=MocapConfig)  # twin, state_source=mocap: the motion capture
     preview: bool = MISSING               # twin: also run each controller given the reference advanced by the
                                           #   identified actuator delay + lag (the fair preview baseline)
     step_amplitude_n: float = MISSING     # twin: the desired-tension step of the actuator identification (N)
@@ -66,6 +81,7 @@ class PlantConfig:
         self.compare = {name: _controller(name, c) for name, c in self.compare.items()}
         require(self.state_source in STATE_SOURCES, "plant.state_source",
                 f"must be one of {', '.join(STATE_SOURCES)}; got {self.state_source!r}")
+        self._check_mocap()
         rates = list(self.update_hz)
         require(all(isinstance(r, (int, float)) and r > 0 for r in rates), "plant.update_hz",
                 f"must be positive rates (Hz); got {rates}")
@@ -74,11 +90,37 @@ class PlantConfig:
         require(self.yardstick_trajectory in TRAJECTORIES, "plant.yardstick_trajectory",
                 f"must be one of {', '.join(TRAJECTORIES)} (the Table 4.2 rows); got {self.yardstick_trajectory!r}")
 
+    @property
+    def mocap_used(self) -> bool:
+        """The controller reads the motion capture (state_source mocap)."""
+        return self.state_source == "mocap"
+
+    def _check_mocap(self) -> None:
+        """The motion capture's keys; with state_source=mocap its latency shorter than every compared MPC's
+        horizon (a plan that ends before the last frame's instant has nothing to act on)."""
+        m = self.mocap
+        positive(vars(m), "plant.mocap", "rate_hz")
+        non_negative(vars(m), "plant.mocap", "latency_s", "position_sigma_m", "rotation_sigma_rad")
+        for key, least in (("velocity_frames", 2), ("seed", 0)):
+            v = getattr(m, key)
+            require(isinstance(v, int) and not isinstance(v, bool) and v >= least, f"plant.mocap.{key}",
+                    f"must be an integer >= {least}, got {v!r}")
+        if not self.mocap_used:
+            return
+        for name, c in self.compare.items():
+            if isinstance(c, Mpc):
+                require(m.latency_s < c.horizon_s, "plant.mocap.latency_s",
+                        f"{m.latency_s:g} s is not shorter than the horizon plant.compare.{name}.horizon_s = "
+                        f"{c.horizon_s:g} s: the controller would plan only for instants already past")
+
     def check_loop(self, loop_hz: float) -> None:
-        """Every interface rate must divide the twin's loop rate (sensors.loop_hz)."""
-        for r in self.update_hz:
+        """Every interface rate, and with state_source=mocap its frame rate, must divide the twin's loop rate
+        (sensors.loop_hz)."""
+        rates = [("plant.update_hz", r) for r in self.update_hz]
+        rates += [("plant.mocap.rate_hz", self.mocap.rate_hz)] if self.mocap_used else []
+        for key, r in rates:
             n = loop_hz / r
-            require(round(n) >= 1 and abs(n - round(n)) < 1e-9, "plant.update_hz",
+            require(round(n) >= 1 and abs(n - round(n)) < 1e-9, key,
                     f"{r:g} Hz does not divide the twin's loop rate sensors.loop_hz = {loop_hz:g} Hz (e.g. 1, 10, "
                     f"{loop_hz:g})")
 

@@ -7,9 +7,12 @@ The twin (pipeline/sensing/hardware.py ``run_plant``) calls ``desired(t, x, read
   (pipeline/sensing/fk_estimate.py ``ElasticFk.estimate``: F(q) = J K (L(q) − L_u) − w = 0 with the nominal cable
   stiffness and the wrench w of the reference at the controller's model mass), and the velocity by backward
   difference between updates, q̇̂_k = (q̂_k − q̂_{k−1}) / (t_k − t_{k−1}) (Euler rates, angles wrapped);
+* ``mocap``: a motion-capture system (pipeline/control/mocap.py ``Mocap``, fed the true pose at every tick by
+  :meth:`RigFeedback.observe`): its newest delivered frame, the velocity by a line fit over its last frames;
 * ``truth``: the twin's true state (what no estimator can beat).
 
-At t = 0 the rig starts homed at rest at the reference's first state: the controller is given that state.
+At t = 0 (and before the first mocap frame arrives) the rig starts homed at rest at the reference's first state: the
+controller is given that state.
 
 ``preview_s`` > 0 gives the controller the reference advanced by the actuators' identified delay d (the command
 acts d later): it is stepped at t + d on the reference there and the state x̂ + (r(t + d) − r(t)) — the present
@@ -22,6 +25,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from pipeline.control.base import TensionController, pose_error
+from pipeline.control.mocap import Mocap
 from pipeline.control.plant import PlatformModel
 from pipeline.control.simulate import Reference
 from pipeline.rig.geometry import Rig
@@ -45,6 +49,7 @@ class RigFeedback:
     ref: Reference
     source: str
     preview_s: float = 0.0
+    mocap: Mocap | None = None
     t: list[float] = field(default_factory=list)
     estimate: list[np.ndarray] = field(default_factory=list)
     truth: list[np.ndarray] = field(default_factory=list)
@@ -55,14 +60,24 @@ class RigFeedback:
         self.rig: Rig = self.model.rig
         self.fk = ElasticFk(self.rig) if self.source == "encoder" else None
         self._stacked = self.ref.stacked
+        if (self.source == "mocap") != (self.mocap is not None):
+            raise ValueError("RigFeedback: state_source mocap needs its Mocap (and only it)")
 
     def at(self, t: float) -> np.ndarray:
         """The reference [q_d, q̇_d, q̈_d] (18,) at t (linear between its samples, held after its end)."""
         return np.array([np.interp(t, self.ref.t, self._stacked[:, j]) for j in range(18)])
 
+    def observe(self, t: float, pose: np.ndarray) -> None:
+        """run_plant's per-tick hook: the true pose (1, 6) to the motion capture."""
+        if self.mocap is not None:
+            self.mocap.observe(t, pose)
+
     def _state(self, t: float, x: np.ndarray, reading: Reading, r: np.ndarray) -> np.ndarray:
         if self.source == "truth":
             return np.array(x[0], dtype=float)
+        if self.mocap is not None:
+            frame = self.mocap.read(t)
+            return r[:12].copy() if frame is None else frame
         if not self.t:
             return r[:12].copy()                                  # homed at rest at the first reference state
         last = self.estimate[-1]

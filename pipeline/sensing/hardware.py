@@ -92,9 +92,12 @@ def pid_gains_at(fk: ElasticFk, p: TwinParams, x0: np.ndarray, Lu: np.ndarray) -
 
 def run_plant(rig: Rig, model: PlatformModel, dyn: TwinDynamics, params: Sequence[TwinParams],
               loadcells: Sequence[LoadCellArray], desired: Desired, t_ref: np.ndarray, ref: np.ndarray,
-              rngs: Sequence[np.random.Generator], mass: Callable[[float], float] | None = None) -> PlantRun:
+              rngs: Sequence[np.random.Generator], mass: Callable[[float], float] | None = None,
+              observe: Callable[[float, np.ndarray], None] | None = None) -> PlantRun:
     """Run R = len(params) twins of the seed's loop along ``ref`` (N, 18) = [q_d, q̇_d, q̈_d] (absolute) at t_ref.
-    ``mass(t)``: the platform's mass during the tick starting at t (e.g. with a landed drone; default rig.mass)."""
+    ``mass(t)``: the platform's mass during the tick starting at t (e.g. with a landed drone; default rig.mass).
+    ``observe(t, pose)``: called at every tick, before that tick's update, with the true poses (R, 6) (a sensor
+    outside the twin samples them, e.g. motion capture: pipeline/control/mocap.py)."""
     R, c = len(params), rig.m
     p0 = params[0]
     for name in SHARED:
@@ -150,6 +153,8 @@ def run_plant(rig: Rig, model: PlatformModel, dyn: TwinDynamics, params: Sequenc
     tau = tau.T                                                                  # (R, m), the tick's tensions
     last = np.full((R, c), np.nan)                       # the last arrived load-cell sample per cable
     for k in range(K):
+        if observe is not None:
+            observe(float(t[k]), z[:6].T.copy())
         if k % sensor_every == 0:
             s = k // sensor_every
             in_outage = d.outage_s > 0 and d.outage_start_s <= t[k] < d.outage_start_s + d.outage_s

@@ -239,7 +239,10 @@ LANDING = Meaning(rules={"name": "str", "mass_kg": "num >=0", "time_s": "num >=0
 
 # --- plant: pipeline/control/plant_config.py, conf/plant/*.yaml (compare.<name>: controller configs) ---------
 PLANT = Meaning(rules={"name": "str", "kind": "str choice=ideal|twin", "compare": "any", "update_hz": "any",
-                       "state_source": "str choice=encoder|truth", "preview": "bool", "step_amplitude_n": "num >0",
+                       "state_source": "str choice=encoder|mocap|truth", "preview": "bool", "step_amplitude_n": "num >0",
+                       "mocap": "any", "mocap.rate_hz": "num >0", "mocap.latency_s": "num >=0",
+                       "mocap.position_sigma_m": "num >=0", "mocap.rotation_sigma_rad": "num >=0",
+                       "mocap.velocity_frames": "int >=2", "mocap.seed": "int >=0",
                        "step_duration_s": "num >0", "yardstick_file": "str",
                        "yardstick_trajectory": "str choice=periodic|perry_ss6_paper"},
                 delegated={f"compare.{k}": "controller" for k in CONTROLLER_KINDS})
