@@ -24,6 +24,8 @@ mocap:                      # twin, state_source=mocap (pipeline/control/mocap.p
   velocity_frames: 5        # velocity = slope of the line fit to the last 5 frames (40 ms at 100 Hz)
   seed: 0                   # the mocap noise draws
 preview: false              # twin only
+loadcell_gains: [0.0]       # twin only: an MPC-with-actuators case per observer gain, its tension state corrected by
+                            #   the load cells (0: open loop from its own commands)
 step_amplitude_n: 4.0       # twin only: the actuator identification's desired-tension step (N), within 2-30 N at home
 step_duration_s: 3.0        # twin only: record of each step response (s)
 yardstick_file: data/paper/control.csv   # S = Σ (RMSE_j / s_j)² with Table 4.2's RMSEs (the bound's yardstick)

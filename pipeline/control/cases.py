@@ -88,16 +88,18 @@ def ideal_case(sim: SimResult, ref: Reference, rig: Rig, stick: np.ndarray, para
 def twin_case(rig: Rig, model: PlatformModel, dyn: TwinDynamics, twin: TwinParams, loadcells: LoadCellArray,
               params: config.Controller, hz: float, source: str, preview_s: float, ref: Reference,
               landing: Landing | None, stick: np.ndarray, rng: np.random.Generator,
-              lag: LagModel | None = None, mocap: Mocap | None = None) -> tuple[dict, PlantRun]:
+              lag: LagModel | None = None, mocap: Mocap | None = None,
+              loadcell_gain: float = 0.0) -> tuple[dict, PlantRun]:
     """One controller on the twin at interface rate ``hz`` (pipeline/control/twin_loop.py), the drone landing
     unannounced as a point mass at landing.time_s; its scores and the run. ``lag``: an MPC predicts through this
-    actuator model (pipeline/control/lag_model.py); ``mocap``: the motion capture of ``source`` mocap."""
+    actuator model (pipeline/control/lag_model.py), its tension state corrected by the load cells with observer gain
+    ``loadcell_gain`` (0: open loop); ``mocap``: the motion capture of ``source`` mocap."""
     at = at_rate(params, hz)
     controller = Mpc(model, at, actuator=lag) if lag is not None and isinstance(at, config.Mpc) else \
         make_controller(at, rig, model)
     controller.reset()
     controller.preview(ref)
-    feedback = RigFeedback(controller, model, twin, ref, source, preview_s, mocap)
+    feedback = RigFeedback(controller, model, twin, ref, source, preview_s, mocap, loadcell_gain)
     mass = None if landing is None else (lambda t: rig.mass + (landing.mass_kg if t >= landing.time_s - 1e-12
                                                                  else 0.0))
     res = run_plant(rig, model, dyn, [replace(twin, update_hz=hz)], [loadcells], feedback, ref.t, ref.stacked, [rng],
@@ -108,7 +110,7 @@ def twin_case(rig: Rig, model: PlatformModel, dyn: TwinDynamics, twin: TwinParam
     est_rmse = np.sqrt(np.mean(pose_error(est, np.zeros_like(est)) ** 2, axis=0))
     est_rmse[3:] = np.rad2deg(est_rmse[3:])
     out = {"controller": params.name, "plant": "twin", "interface_hz": hz, "state_source": source,
-           "preview_s": preview_s, "actuator_model": lag is not None,
+           "preview_s": preview_s, "actuator_model": lag is not None, "loadcell_gain": loadcell_gain,
            **scores(err, stick, res.tension[0], cmd, rig.tension_min, rig.tension_max, np.array(feedback.solve_us),
                     int(np.sum(~np.array(feedback.ok))), bool(res.completed[0])),
            "state_estimate_rmse": dict(zip(DOFS, map(float, est_rmse), strict=True))}
@@ -133,26 +135,31 @@ def twin_cases(compare: dict[str, config.Controller], rates: list[float], source
                rig: Rig, model: PlatformModel, dyn: TwinDynamics, twin: TwinParams, loadcells: LoadCellArray,
                ref: Reference, landing: Landing | None, stick: np.ndarray, rng: Callable[[], np.random.Generator],
                lag: LagModel | None = None, mocap: Callable[[], Mocap] | None = None,
+               loadcell_gains: tuple[float, ...] = (0.0,),
                ) -> tuple[list[dict], dict[str, tuple[np.ndarray, np.ndarray]]]:
     """Every compared controller on the twin at every interface rate, without and with each preview, and an MPC
-    also predicting through the actuator model ``lag`` (label "… actuators"; no preview: it models the delay); a
+    also predicting through the actuator model ``lag`` (label "… actuators"; no preview: it models the delay), once
+    per load-cell observer gain of ``loadcell_gains`` (label "… load cells L=<gain>" for a gain > 0); a
     controller that cannot be built at a rate (e.g. the MPC's DARE at 1 Hz) gets a case with its ``error`` instead
     of scores. ``rng()`` gives each case the same noise draws, ``mocap()`` (state source mocap) its motion capture
     with the same draws."""
     out, traces = [], {}
     for name, params in compare.items():
         for hz in rates:
-            runs: list[tuple[float, LagModel | None]] = [(p, None) for p in previews]
-            runs += [(0.0, lag)] if lag is not None and isinstance(params, config.Mpc) else []
-            for preview, model_lag in runs:
+            runs: list[tuple[float, LagModel | None, float]] = [(p, None, 0.0) for p in previews]
+            if lag is not None and isinstance(params, config.Mpc):
+                runs += [(0.0, lag, float(g)) for g in loadcell_gains]
+            for preview, model_lag, gain in runs:
                 label = (f"{name} twin {hz:g} Hz" + (f" preview {preview:.3g} s" if preview > 0 else "")
-                         + (" actuators" if model_lag is not None else ""))
+                         + (" actuators" if model_lag is not None else "")
+                         + (f" load cells L={gain:g}" if gain else ""))
                 try:
                     case, res = twin_case(rig, model, dyn, twin, loadcells, params, hz, source, preview, ref,
-                                          landing, stick, rng(), model_lag, mocap() if mocap else None)
+                                          landing, stick, rng(), model_lag, mocap() if mocap else None, gain)
                 except (ConfigError, np.linalg.LinAlgError) as exc:
                     out.append({"case": label, "controller": params.name, "plant": "twin", "interface_hz": hz,
                                 "state_source": source, "preview_s": preview, "actuator_model": model_lag is not None,
+                                "loadcell_gain": gain,
                                 "error": f"cannot be built at {hz:g} Hz: {str(exc).splitlines()[0]}"})
                     continue
                 out.append({**case, "case": label})
@@ -192,7 +199,8 @@ def twin_study(pcfg: PlantConfig, plant: TwinPlant, model: PlatformModel, ref: R
     cases, traces = twin_cases(pcfg.compare, list(pcfg.update_hz), pcfg.state_source,
                                [0.0, lag] if pcfg.preview else [0.0], rig, model, plant.dyn, twin, plant.loadcells,
                                ref, landing, stick, rng, act.lag_model(),
-                               (lambda: Mocap(pcfg.mocap, mocap_rng())) if pcfg.mocap_used else None)
+                               (lambda: Mocap(pcfg.mocap, mocap_rng())) if pcfg.mocap_used else None,
+                               tuple(pcfg.loadcell_gains))
     per_cable = {k: getattr(act, k).tolist() for k in ("delay_s", "time_constant_s", "gain", "slew_n_s")}
     drive = actuator.drive_limit(rig, twin, ref.pose, ref.t, test.baseline[0])
     drive["speed_bound"] = actuator.speed_bound(rig, ref.pose, ref.t, stick, twin.motor.max_cable_speed,

@@ -69,6 +69,8 @@ class PlantConfig:
     mocap: MocapConfig = field(default_factory=MocapConfig)  # twin, state_source=mocap: the motion capture
     preview: bool = MISSING               # twin: also run each controller given the reference advanced by the
                                           #   identified actuator delay + lag (the fair preview baseline)
+    loadcell_gains: List[float] = MISSING  # noqa: UP006 twin: one MPC-with-actuators case per gain L in [0, 1]: its
+                                          #   tension state corrected by the load cells (0: open loop from its commands)
     step_amplitude_n: float = MISSING     # twin: the desired-tension step of the actuator identification (N)
     step_duration_s: float = MISSING      # twin: how long each step response is recorded (s)
     yardstick_file: str = MISSING         # paper table with Table 4.2's RMSEs: S = Σ (RMSE_j / s_j)² of each case
@@ -86,6 +88,9 @@ class PlantConfig:
         require(all(isinstance(r, (int, float)) and r > 0 for r in rates), "plant.update_hz",
                 f"must be positive rates (Hz); got {rates}")
         require(self.kind == "ideal" or len(rates) >= 1, "plant.update_hz", "plant=twin needs at least one rate")
+        gains = list(self.loadcell_gains)
+        require(len(gains) >= 1 and all(isinstance(g, (int, float)) and 0.0 <= g <= 1.0 for g in gains),
+                "plant.loadcell_gains", f"must be observer gains in [0, 1] (0: open loop), at least one; got {gains}")
         positive(vars(self), GROUP, "step_amplitude_n", "step_duration_s")
         require(self.yardstick_trajectory in TRAJECTORIES, "plant.yardstick_trajectory",
                 f"must be one of {', '.join(TRAJECTORIES)} (the Table 4.2 rows); got {self.yardstick_trajectory!r}")

@@ -14,6 +14,10 @@ The twin (pipeline/sensing/hardware.py ``run_plant``) calls ``desired(t, x, read
 At t = 0 (and before the first mocap frame arrives) the rig starts homed at rest at the reference's first state: the
 controller is given that state.
 
+``loadcell_gain`` L > 0 (an MPC predicting through its actuators): before each step the newest arrived load-cell
+sample (``reading.loadcell``, taken at t_s = ⌊(t − latency) f_s⌋ / f_s) corrects the MPC's tension state
+(``Mpc.correct_actuators``); 0 leaves it open loop from its own commands.
+
 ``preview_s`` > 0 gives the controller the reference advanced by the actuators' identified delay d (the command
 acts d later): it is stepped at t + d on the reference there and the state x̂ + (r(t + d) − r(t)) — the present
 error carried to the reference it will meet (the fair preview baseline of issue 27, for every controller alike).
@@ -26,6 +30,7 @@ import numpy as np
 
 from pipeline.control.base import TensionController, pose_error
 from pipeline.control.mocap import Mocap
+from pipeline.control.mpc import Mpc
 from pipeline.control.plant import PlatformModel
 from pipeline.control.simulate import Reference
 from pipeline.rig.geometry import Rig
@@ -50,6 +55,7 @@ class RigFeedback:
     source: str
     preview_s: float = 0.0
     mocap: Mocap | None = None
+    loadcell_gain: float = 0.0
     t: list[float] = field(default_factory=list)
     estimate: list[np.ndarray] = field(default_factory=list)
     truth: list[np.ndarray] = field(default_factory=list)
@@ -99,6 +105,11 @@ class RigFeedback:
         tc = min(t + self.preview_s, float(self.ref.t[-1]))
         rc = self.at(tc) if self.preview_s > 0 else r
         xc = xs + (rc[:12] - r[:12]) if self.preview_s > 0 else xs
+        if self.loadcell_gain > 0:
+            assert isinstance(self.controller, Mpc), "the load-cell correction is the MPC's actuator state's"
+            p = self.params   # the newest load-cell sample that has arrived by t was taken at t_s
+            t_s = np.floor((t - p.latency_ticks * p.tick) * p.sensor_hz + 1e-9) / p.sensor_hz
+            self.controller.correct_actuators(t, t_s, reading.loadcell[0], self.loadcell_gain)
         tau = self.controller.step(tc, xc, rc)
         self.solve_us.append(float(self.controller.last.solve_us))
         self.ok.append(bool(self.controller.last.ok))

@@ -77,7 +77,8 @@ def test_the_plant_options_and_their_errors():
     with pytest.raises(ConfigError, match=r"^plant.update_hz: 30 Hz does not divide the twin's loop rate"):
         replace(twin, update_hz=[30.0]).check_loop(100.0)
     for override, key in (("kind=real", "plant.kind"), ("state_source=vicon", "plant.state_source"),
-                          ("update_hz=[0]", "plant.update_hz"),
+                          ("update_hz=[0]", "plant.update_hz"), ("loadcell_gains=[1.5]", "plant.loadcell_gains"),
+                          ("loadcell_gains=[]", "plant.loadcell_gains"),
                           ("compare.mpc.horizon_s=-1", "plant.compare.mpc.horizon_s"),
                           ("compare.es_clf_qp.kind=nope", "plant.compare.es_clf_qp.kind")):
         with pytest.raises(ConfigError) as exc:

@@ -102,3 +102,38 @@ def test_the_mpc_that_knows_its_actuators_tracks_through_them(model):
     for name in ("mpc", "es_clf_qp"):
         blind = run_lagged(plant, make_controller(params(name), D0, model), ref, lag)
         assert S(blind["err"], stick) > rest
+
+
+def test_the_load_cells_correct_the_mpc_tension_state(model):
+    """Mpc.correct_actuators: s ← s + L (y − τ̂(t_s)), τ̂ the model's true tension c + s replayed here from the
+    commands the MPC returned (lag_model.start / advance), linear between steps; a sample once only; a NaN cable
+    left as predicted."""
+    from pipeline.control.cases import at_rate
+    from pipeline.control.mpc import Mpc
+    from tests.control.conftest import D0, params, sinusoid
+
+    lag = LagModel(np.full(D0.m, 0.8), np.full(D0.m, 0.3), 0.042)
+    mpc = Mpc(model, at_rate(params("mpc"), 10.0), actuator=lag)
+    ref = sinusoid(2.0)
+    mpc.preview(ref)
+    act = lag.discrete(0.1)
+    felt, cmds, hold = [], [], mpc._initial_hold(ref.pose[0])    # at rest at the hold before the first step
+    for k in range(3):
+        t = 0.1 * k
+        cmds.append(mpc.step(t, np.r_[ref.pose[100 * k], ref.vel[100 * k]], ref.stacked[100 * k]))
+    xa, anchor = act.start(hold, lag.gain)
+    for u in cmds:
+        felt.append(anchor + xa[:D0.m])
+        xa = act.advance(xa, u)
+    np.testing.assert_allclose(mpc._xa, xa, rtol=0, atol=1e-12)
+    y = 0.5 * (felt[1] + felt[2]) + np.linspace(-1.0, 1.0, D0.m)     # τ̂(0.15) + a known error
+    y[3] = np.nan
+    before = mpc._xa.copy()
+    mpc.correct_actuators(0.3, 0.15, y, 0.4)
+    want = np.linspace(-1.0, 1.0, D0.m) * 0.4
+    want[3] = 0.0
+    np.testing.assert_allclose(mpc._xa[:D0.m] - before[:D0.m], want, atol=1e-12)
+    np.testing.assert_array_equal(mpc._xa[D0.m:], before[D0.m:])       # the command buffer is untouched
+    after = mpc._xa.copy()
+    mpc.correct_actuators(0.3, 0.15, y + 5.0, 0.4)                       # the same sample again: taken in once
+    np.testing.assert_array_equal(mpc._xa, after)
