@@ -20,5 +20,6 @@ defaults:
 name: twin
 kind: twin
 update_hz: [1.0, 10.0, 100.0]
-state_source: encoder       # elastic FK of the encoder counts (pipeline/sensing/fk_estimate.py); truth: the oracle
+state_source: encoder       # elastic FK of the encoder counts (pipeline/sensing/fk_estimate.py); mocap: the motion
+                            #   capture of plant.mocap (conf/plant/ideal.yaml); truth: the oracle
 preview: true               # also each controller given the reference advanced by the identified delay + lag
