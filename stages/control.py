@@ -29,12 +29,10 @@ from pipeline.sensing.setup import TwinPlant, twin_plant
 
 
 def _twin(ctx: StageContext, model: PlatformModel) -> TwinPlant:
-    """plant=twin's twin, checked before any simulation (the rig's load cells, the interface rates)."""
-    twin = twin_plant(ctx.cfg.rig, model, ctx.cfg.sensors, ctx.cfg.plain["rig"]["cable"], ctx.metrics("calibration"),
+    """plant=twin's twin, checked before any simulation (the rig's load cells)."""
+    return twin_plant(ctx.cfg.rig, model, ctx.cfg.sensors, ctx.cfg.plain["rig"]["cable"], ctx.metrics("calibration"),
                       ctx.input("calibration") / "metrics.json", "plant.kind: twin",
                       "use plant=ideal or a cube-family rig (rig=d0 ...)")
-    ctx.cfg.plant.check_loop(twin.base.loop_hz)
-    return twin
 
 
 @stage("control", reads=("rig", "controller", "landing.mass_kg", "landing.time_s", "landing.announced",

@@ -77,6 +77,7 @@ def validate(cfg: DictConfig) -> None:
             f"must be an integer, got {cfg.get('seed')!r}")
     require(isinstance(cfg.get("cache", {}).get("dir"), str) and cfg.cache.dir != "", "cache.dir",
             "must be a directory path")
+    built: dict[str, Any] = {}
     for module in schemas.modules():
         if module.GROUP in cfg:
             if missing := missing_keys(module, cfg[module.GROUP]):
@@ -84,9 +85,11 @@ def validate(cfg: DictConfig) -> None:
                                   "or on the command line")
             no_nan(OmegaConf.to_container(cfg[module.GROUP], resolve=True), module.GROUP)
             if schemas.typed(module):
-                typed(module.GROUP, cfg[module.GROUP])
+                built[module.GROUP] = typed(module.GROUP, cfg[module.GROUP])
             else:
                 module.validate(cfg[module.GROUP])
+    if "plant" in built and "sensors" in built and built["plant"].kind == "twin":   # across groups
+        built["plant"].check_loop(built["sensors"].loop_hz)
     if "rig" in cfg and "landing" in cfg:   # across groups: a parts-model deck must hold the rigid drone
         from pipeline.rig.parts import deck_violation
 
