@@ -21,6 +21,7 @@ from pipeline.control import record as R
 from pipeline.control.factory import make_controller
 from pipeline.control.figures import cases_errors_figure
 from pipeline.control.plant import Plant, PlatformModel
+from pipeline.control.plant_config import TWIN_NEEDS
 from pipeline.control.simulate import Reference, simulate
 from pipeline.engine.runner import StageContext, stage
 from pipeline.errors import StageError
@@ -29,10 +30,9 @@ from pipeline.sensing.setup import TwinPlant, twin_plant
 
 
 def _twin(ctx: StageContext, model: PlatformModel) -> TwinPlant:
-    """plant=twin's twin, checked before any simulation (the rig's load cells)."""
+    """plant=twin's twin (its rates and the rig's load cells were checked with the config: PlantConfig.check_twin)."""
     return twin_plant(ctx.cfg.rig, model, ctx.cfg.sensors, ctx.cfg.plain["rig"]["cable"], ctx.metrics("calibration"),
-                      ctx.input("calibration") / "metrics.json", "plant.kind: twin",
-                      "use plant=ideal or a cube-family rig (rig=d0 ...)")
+                      ctx.input("calibration") / "metrics.json", *TWIN_NEEDS)
 
 
 @stage("control", reads=("rig", "controller", "landing.mass_kg", "landing.time_s", "landing.announced",

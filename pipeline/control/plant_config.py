@@ -10,12 +10,16 @@ Values in conf/plant/*.yaml.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Dict, List  # noqa: UP035 (tests/reliability/drawing.py keys on the typing names)
+from typing import TYPE_CHECKING, Any, Dict, List  # noqa: UP035 (tests/reliability/drawing.py keys on the typing names)
 
 from omegaconf import MISSING, DictConfig, OmegaConf
 
 from pipeline.control.config import TRAJECTORIES, Controller
 from pipeline.errors import ConfigError, positive, require
+
+if TYPE_CHECKING:
+    from pipeline.rig import Rig
+    from pipeline.sensing.config import Schema as SensorsConfig
 
 GROUP = "plant"
 TYPES_ITS_CHILDREN = True
@@ -23,6 +27,9 @@ TYPES_ITS_CHILDREN = True
 _controller types them, so that an error names plant.compare.<name>.<key> (NESTED, one field of another group, does
 not cover a dict of them)."""
 PLANTS = ("ideal", "twin")
+
+TWIN_NEEDS = ("plant.kind: twin", "use plant=ideal or a cube-family rig (rig=d0 ...)")
+"""The key that asks for the twin and the fix, for the twin's check that the rig has the seed's load cells."""
 STATE_SOURCES = ("encoder", "truth")
 """encoder: the elastic FK pose of the encoder counts (pipeline/sensing/fk_estimate.py), velocity by differences;
 truth: the twin's true state (the most any state estimate could give)."""
@@ -74,8 +81,11 @@ class PlantConfig:
         require(self.yardstick_trajectory in TRAJECTORIES, "plant.yardstick_trajectory",
                 f"must be one of {', '.join(TRAJECTORIES)} (the Table 4.2 rows); got {self.yardstick_trajectory!r}")
 
-    def check_loop(self, loop_hz: float) -> None:
-        """Every interface rate must divide the twin's loop rate (sensors.loop_hz)."""
+    def check_twin(self, sensors: SensorsConfig, rig: Rig) -> None:
+        """plant=twin across groups (before any stage): every interface rate divides the twin's loop rate
+        (sensors.loop_hz), and the rig has the seed's load cells (:meth:`SensorsConfig.check_rig`)."""
+        loop_hz = sensors.loop_hz
+        sensors.check_rig(rig, *TWIN_NEEDS)
         for r in self.update_hz:
             n = loop_hz / r
             require(round(n) >= 1 and abs(n - round(n)) < 1e-9, "plant.update_hz",

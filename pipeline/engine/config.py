@@ -88,8 +88,11 @@ def validate(cfg: DictConfig) -> None:
                 built[module.GROUP] = typed(module.GROUP, cfg[module.GROUP])
             else:
                 module.validate(cfg[module.GROUP])
-    if "plant" in built and "sensors" in built and built["plant"].kind == "twin":   # across groups
-        built["plant"].check_loop(built["sensors"].loop_hz)
+    if "plant" in built and "sensors" in built and "rig" in built and built["plant"].kind == "twin":   # across groups
+        from pipeline.rig.config import build
+
+        built["plant"].check_twin(built["sensors"], build(cast(dict[str, Any], OmegaConf.to_container(cfg.rig,
+                                                                                                       resolve=True))))
     if "rig" in cfg and "landing" in cfg:   # across groups: a parts-model deck must hold the rigid drone
         from pipeline.rig.parts import deck_violation
 

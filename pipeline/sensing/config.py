@@ -13,13 +13,16 @@ from __future__ import annotations
 import copy
 import math
 from dataclasses import asdict, dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from omegaconf import MISSING
 
 from pipeline.engine.keys import walk
 from pipeline.errors import ConfigError, finite, non_negative, positive, require
 from pipeline.sensing.modes import FEEDBACKS, FEEDFORWARDS, FILTERS, PID_MODES
+
+if TYPE_CHECKING:
+    from pipeline.rig import Rig
 
 GROUP = "sensors"
 SOURCES = ("model", "twin")
@@ -163,6 +166,15 @@ class Schema:
     def as_dict(self) -> dict[str, Any]:
         """The values as a plain nested dict (``sensors.*`` keys; lists of dicts for regimes and uncertain)."""
         return asdict(self)
+
+    def check_rig(self, rig: Rig, caller: str, fix: str) -> None:
+        """The twin needs the seed's hardware on ``rig``: one load cell per cable, in its upper/lower cable groups;
+        else ConfigError starting with ``caller`` (the key that asks for the twin), ending with ``fix``."""
+        ids = self.loadcell.sensor_ids
+        if rig.m != len(ids) or set(rig.groups) != {"upper", "lower"}:
+            raise ConfigError(f"{caller} needs the seed's hardware, one load cell per cable ({len(ids)} in "
+                              f"sensors.loadcell.sensor_ids) in its upper/lower cable groups; rig {rig.name} has "
+                              f"{rig.m} cables and groups {sorted(rig.groups) or 'none'} — {fix}")
 
 
 def _one_of(cfg: dict[str, Any], key: str, options: tuple[str, ...]) -> None:

@@ -45,12 +45,8 @@ def twin_plant(rig: Rig, model: PlatformModel, sensors: SensorsConfig, rig_cable
     (its file named in errors); ``rig_cable`` the rig config's cable (E, d). A rig without one load cell per cable
     in the seed's upper/lower groups: ConfigError starting with ``caller`` (the caller's key and what needs the
     twin, e.g. ``plant.kind: twin``), ending with ``fix``."""
+    sensors.check_rig(rig, caller, fix)
     s = sensors.as_dict()
-    ids = s["loadcell"]["sensor_ids"]
-    if rig.m != len(ids) or set(rig.groups) != {"upper", "lower"}:
-        raise ConfigError(f"{caller} needs the seed's hardware, one load cell per cable ({len(ids)} in "
-                          f"sensors.loadcell.sensor_ids) in its upper/lower cable groups; rig {rig.name} has {rig.m} "
-                          f"cables and groups {sorted(rig.groups) or 'none'} — {fix}")
     loadcells = calibrated_loadcells(calibration, calibration_file, s["loadcell"])
     base = twin_params(s, rig_cable)
     return TwinPlant(base, loadcells, TwinDynamics(rig, model, base.sim_dt, int(round(base.tick / base.sim_dt))))

@@ -7,8 +7,9 @@ import pytest
 
 from pipeline.control import actuator as A
 from pipeline.control import cases as C
-from pipeline.engine.config import compose_typed
+from pipeline.engine.config import compose_group, compose_typed
 from pipeline.errors import ConfigError
+from pipeline.rig.config import build
 from tests.control.conftest import params
 
 
@@ -73,9 +74,12 @@ def test_the_plant_options_and_their_errors():
     assert ideal.compare["mpc"] == params("mpc")                  # the shipped controller option, unchanged
     twin = compose_typed("plant", "twin")
     assert twin.kind == "twin" and list(twin.update_hz) == [1.0, 10.0, 100.0]
-    twin.check_loop(100.0)
+    sensors, d0 = compose_typed("sensors", "paper_hardware"), build(compose_group("rig", "d0"))
+    twin.check_twin(sensors, d0)
     with pytest.raises(ConfigError, match=r"^plant.update_hz: 30 Hz does not divide the twin's loop rate"):
-        replace(twin, update_hz=[30.0]).check_loop(100.0)
+        replace(twin, update_hz=[30.0]).check_twin(sensors, d0)
+    with pytest.raises(ConfigError, match=r"^plant.kind: twin needs the seed's hardware, one load cell per cable"):
+        twin.check_twin(sensors, build(compose_group("rig", "ipanema_2")))
     for override, key in (("kind=real", "plant.kind"), ("state_source=mocap", "plant.state_source"),
                           ("update_hz=[0]", "plant.update_hz"),
                           ("compare.mpc.horizon_s=-1", "plant.compare.mpc.horizon_s"),

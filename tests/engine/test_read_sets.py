@@ -62,10 +62,12 @@ CHANGES = [
 
 @pytest.fixture(autouse=True, scope="module")
 def _memoised_digests():
-    """Source and file digests once per module (no test here changes them; the config is what varies)."""
+    """Source and file digests and the stage registry once per module (no test here changes them; the config is
+    what varies)."""
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(runner, "code_digest", functools.cache(runner.code_digest))
         mp.setattr(runner, "_sha256", functools.cache(runner._sha256))
+        mp.setattr(runner, "registry", functools.cache(runner.registry))
         yield
 
 
@@ -76,9 +78,12 @@ def _cfg(*overrides: str) -> DictConfig:
         return compose("config", list(overrides))
 
 
-def keys(cfg: DictConfig) -> dict[str, str]:
-    """Every registered stage's cache key for ``cfg``, upstream keys chained as the runner chains them."""
-    known = resolve(registry(), cfg)
+@functools.cache
+def keys(*overrides: str) -> dict[str, str]:
+    """Every registered stage's cache key for the config of ``overrides``, upstream keys chained as the runner
+    chains them."""
+    cfg = _cfg(*overrides)
+    known = resolve(runner.registry(), cfg)
     out: dict[str, str] = {}
     for st in plan(list(known), known):
         out[st.name] = cache_key(st, cfg, {n: out[n] for n in st.needs})
@@ -92,13 +97,13 @@ def test_every_group_has_a_row():
 
 @pytest.mark.parametrize("override, expected", CHANGES, ids=[line for line, _ in CHANGES])
 def test_changing_one_key_recomputes_exactly_its_readers(override, expected):
-    before, after = keys(_cfg()), keys(_cfg(override))
+    before, after = keys(), keys(override)
     assert {name for name in before if before[name] != after[name]} == expected
 
 
 def test_the_workspace_reads_the_drone_only_when_it_carries_it():
     on = "workspace.drone_on_deck=true"
-    before, after = keys(_cfg(on)), keys(_cfg(on, "landing.drone.com_height_m=0.05"))
+    before, after = keys(on), keys(on, "landing.drone.com_height_m=0.05")
     assert {name for name in before if before[name] != after[name]} == {"workspace", "control", "bound", "design",
                                                                          "landing"}
 
@@ -108,7 +113,7 @@ def test_the_workspace_reads_the_drone_only_when_it_carries_it():
     ("calibration.outlier_z=3.0", {"calibration", "fusion", "identify", "control", "bound"}),
 ])
 def test_on_plant_twin_the_control_stage_reads_the_sensors_and_needs_the_calibration(override, expected):
-    before, after = keys(_cfg("plant.kind=twin")), keys(_cfg("plant.kind=twin", override))
+    before, after = keys("plant.kind=twin"), keys("plant.kind=twin", override)
     assert {name for name in before if before[name] != after[name]} == expected
 
 
