@@ -16,6 +16,8 @@ noise is σ² / Σ (t_j − t̄)² = 12 σ² f² / (n (n² − 1)) per position 
 """
 from __future__ import annotations
 
+from bisect import bisect_right
+
 import numpy as np
 from scipy.spatial.transform import Rotation
 
@@ -49,8 +51,7 @@ class Mocap:
 
     def read(self, t: float) -> np.ndarray | None:
         """[pose, velocity] (12,) of the frames delivered by t (module docstring); None before the first."""
-        n = int(np.searchsorted(np.asarray(self.t) + self.cfg.latency_s, t + ON_FRAME / self.cfg.rate_hz,
-                                side="right"))
+        n = bisect_right(self.t, t - self.cfg.latency_s + ON_FRAME / self.cfg.rate_hz)   # frames delivered by t
         if n == 0:
             return None
         newest = self.pose[n - 1]

@@ -10,12 +10,16 @@ Values in conf/plant/*.yaml.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, Dict, List  # noqa: UP035 (tests/reliability/drawing.py keys on the typing names)
+from typing import TYPE_CHECKING, Any, Dict, List  # noqa: UP035 (tests/reliability/drawing.py keys on the typing names)
 
 from omegaconf import MISSING, DictConfig, OmegaConf
 
 from pipeline.control.config import TRAJECTORIES, Controller, Mpc
 from pipeline.errors import ConfigError, non_negative, positive, require
+
+if TYPE_CHECKING:
+    from pipeline.rig import Rig
+    from pipeline.sensing.config import Schema as SensorsConfig
 
 GROUP = "plant"
 TYPES_ITS_CHILDREN = True
@@ -23,6 +27,9 @@ TYPES_ITS_CHILDREN = True
 _controller types them, so that an error names plant.compare.<name>.<key> (NESTED, one field of another group, does
 not cover a dict of them)."""
 PLANTS = ("ideal", "twin")
+
+TWIN_NEEDS = ("plant.kind: twin", "use plant=ideal or a cube-family rig (rig=d0 ...)")
+"""The key that asks for the twin and the fix, for the twin's check that the rig has the seed's load cells."""
 STATE_SOURCES = ("encoder", "mocap", "truth")
 """encoder: the elastic FK pose of the encoder counts (pipeline/sensing/fk_estimate.py), velocity by differences;
 mocap: a motion-capture system (``plant.mocap``, pipeline/control/mocap.py): the true pose sampled at its rate, with
@@ -118,9 +125,12 @@ class PlantConfig:
                         f"{m.latency_s:g} s is not shorter than the horizon plant.compare.{name}.horizon_s = "
                         f"{c.horizon_s:g} s: the controller would plan only for instants already past")
 
-    def check_loop(self, loop_hz: float) -> None:
-        """Every interface rate, and with state_source=mocap its frame rate, must divide the twin's loop rate
-        (sensors.loop_hz)."""
+    def check_twin(self, sensors: SensorsConfig, rig: Rig) -> None:
+        """plant=twin across groups (before any stage): every interface rate, and with state_source=mocap its frame
+        rate, divides the twin's loop rate (sensors.loop_hz), and the rig has the seed's load cells
+        (:meth:`SensorsConfig.check_rig`)."""
+        loop_hz = sensors.loop_hz
+        sensors.check_rig(rig, *TWIN_NEEDS)
         rates = [("plant.update_hz", r) for r in self.update_hz]
         rates += [("plant.mocap.rate_hz", self.mocap.rate_hz)] if self.mocap_used else []
         for key, r in rates:

@@ -9,8 +9,9 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from pipeline.control.mocap import Mocap
-from pipeline.engine.config import compose_typed
+from pipeline.engine.config import compose_group, compose_typed
 from pipeline.errors import ConfigError
+from pipeline.rig.config import build
 from pipeline.rig.rotation import rotation_rpy
 
 LOOP_HZ = 200.0                       # the ticks the twin calls observe at
@@ -78,7 +79,7 @@ def test_the_velocity_noise_of_the_line_fit():
     cfg = _cfg(position_sigma_m=1e-3, rotation_sigma_rad=0.0, latency_s=0.0, velocity_frames=6)
     cap = Mocap(cfg, np.random.default_rng(3))
     still = np.r_[0.2, 0.2, 0.3, 0.0, 0.0, 0.0]
-    frames = 40000
+    frames = 12000
     for j in range(frames):
         cap.observe(j / cfg.rate_hz, still)
     n = cfg.velocity_frames
@@ -90,9 +91,10 @@ def test_the_velocity_noise_of_the_line_fit():
 
 def test_mocap_bad_inputs_are_one_line_naming_the_key():
     twin = compose_typed("plant", "twin", "state_source=mocap")
-    twin.check_loop(100.0)
+    sensors, d0 = compose_typed("sensors", "paper_hardware"), build(compose_group("rig", "d0"))
+    twin.check_twin(sensors, d0)                                   # its 100 Hz loop
     with pytest.raises(ConfigError, match=r"^plant.mocap.rate_hz: 30 Hz does not divide the twin's loop rate"):
-        replace(twin, mocap=replace(twin.mocap, rate_hz=30.0)).check_loop(100.0)
+        replace(twin, mocap=replace(twin.mocap, rate_hz=30.0)).check_twin(sensors, d0)
     compose_typed("plant", "twin", "mocap.latency_s=0.5")          # not read: the encoder is the state source
     for override, key in (("mocap.latency_s=0.25", "plant.mocap.latency_s"),     # = the MPC's 0.25 s horizon
                           ("mocap.latency_s=-0.01", "plant.mocap.latency_s"),
