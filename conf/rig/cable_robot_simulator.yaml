@@ -2,7 +2,7 @@
 # from CASPR (data/caspr/The_Cable_Robot_Simulator/, BSD-3-Clause, Darwin Lau), cable set "original" (the
 # file's default; "normal" is the other set).
 defaults:
-  - rig_schema
+  - caspr_schema
   - caspr
   - _self_
 

@@ -6,7 +6,7 @@
 # cable_robot_simulator, segesta, nist_robocrane, caroca (data/caspr/, BSD-3-Clause, Darwin Lau).
 # null means "take it from the XML" (or, for frame/platform, "none"). Lengths m, forces N.
 defaults:
-  - rig_schema
+  - caspr_schema
   - _self_
 
 name: caspr

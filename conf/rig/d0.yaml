@@ -7,7 +7,7 @@
 # c = attach_offset in from the corner: (sx·(w/2 − c), sy·w/2, +h/2). With w = 2c (W1) two lower cables share
 # the edge midpoint by design.
 defaults:
-  - rig_schema
+  - cube_schema
   - _self_
 
 name: d0

@@ -2,7 +2,7 @@
 # enter its measured robot. These are the numbers the cube family generates for D0 (conf/rig/d0.yaml), so
 # `rig=explicit_d0` and `rig=d0` must give the same results; edit them to describe another robot.
 defaults:
-  - rig_schema
+  - explicit_schema
   - _self_
 
 name: explicit_d0
@@ -40,6 +40,9 @@ platform:
     - [0.0, 0.000759687500, 0.0]
     - [0.0, 0.0, 0.00143]
   box: [0.10, 0.10, 0.025]   # platform hull: a box of these edge lengths centred at the body origin
+  deck: null            # the parts model's deck, fittings and lumped parts (mass_model: parts; see d0.yaml): none here
+  hardware: null
+  parts: null
 frame:
   bounds: [[-0.225, 0.225], [-0.225, 0.225], [0.0, 0.45]]
   floor_z: 0.0

@@ -3,7 +3,7 @@
 # Cable set IROS_CASPR_2016: the variant CASPR ships for its IROS 2016 paper's reference case (the CASPR paper's
 # Table I workspace benchmark); the symmetric IPAnema 2 layout is rig.cable_set=original.
 defaults:
-  - rig_schema
+  - caspr_schema
   - caspr
   - _self_
 

@@ -4,7 +4,7 @@
 # frame.bounds is given because the anchors' bounding box is flat (zero height): x, y from the anchors, z from
 # CASPR's joint limit q_min z = 0 up to the anchors.
 defaults:
-  - rig_schema
+  - caspr_schema
   - caspr
   - _self_
 

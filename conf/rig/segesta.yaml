@@ -1,7 +1,7 @@
 # SEGESTA (Universität Duisburg-Essen; Reichert & Bruckmann, IFToMM 2015), 10 cables, from CASPR
 # (data/caspr/SEGESTA/, BSD-3-Clause, Darwin Lau), cable set "original" (the only one).
 defaults:
-  - rig_schema
+  - caspr_schema
   - caspr
   - _self_
 

@@ -1,6 +1,6 @@
 # Design W2 of Table 3.2 (seed §3.2): D0 with platform.width = 0.15 m (−/+50 %); everything else inherits d0.yaml.
 defaults:
-  - rig_schema
+  - cube_schema
   - d0
   - _self_
 

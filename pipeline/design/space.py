@@ -186,27 +186,32 @@ def is_cube(design: Design) -> bool:
 
 
 def rig_config(name: str, design: Design, rig: Rig, platform_parts: Mapping[str, Any] | None = None) -> dict[str, Any]:
-    """A ``rig`` config (conf/rig/*.yaml layout): ``family: cube`` when the design is in the paper's family,
-    else ``family: explicit`` with every anchor and attachment written out."""
-    head: dict[str, Any] = {"defaults": ["rig_schema", "_self_"], "name": name, "gravity": rig.gravity}
+    """A ``rig`` config (conf/rig/*.yaml layout, every key of its family's dataclass, pipeline/rig/config.py):
+    ``family: cube`` when the design is in the paper's family, else ``family: explicit`` with every anchor and
+    attachment written out (its mass properties as computed: mass model ``fixed``)."""
+    head: dict[str, Any] = {"name": name, "gravity": rig.gravity}
     cable = {"diameter": rig.cable_diameter, "youngs_modulus_pa": rig.youngs_modulus}
     lo, hi = np.unique(rig.tension_min), np.unique(rig.tension_max)
     uniform = len(lo) == 1 and len(hi) == 1
     tension = {"min": float(lo[0]), "max": float(hi[0])} if uniform else {"min": None, "max": None}
+    no_parts = {"deck": None, "hardware": None, "parts": None}
     if is_cube(design):
-        return {**head, "family": "cube", "frame": {"size": rig.params["frame_size"]},
+        mass_model = ({"mass_model": "parts", **{k: platform_parts.get(k) for k in no_parts}} if platform_parts
+                      else {"mass_model": "fixed", **no_parts})
+        return {"defaults": ["cube_schema", "_self_"], **head, "family": "cube",
+                "frame": {"size": rig.params["frame_size"]},
                 "platform": {"width": design.width, "height": design.height, "attach_offset": design.attach_offset,
-                             "mass": rig.mass, **({"mass_model": "parts", **platform_parts} if platform_parts else {})},
+                             "mass": rig.mass, **mass_model},
                 "cable": cable, "tension": tension}
     box = rig.platform_box
     assert box is not None   # a design's rig has its platform box
-    return {**head, "family": "explicit",
+    return {"defaults": ["explicit_schema", "_self_"], **head, "family": "explicit",
             "cables": {"anchors": _rows(rig.pulleys), "attachments": _rows(rig.attachments),
                        "tension_min": None if uniform else rig.tension_min.tolist(),
                        "tension_max": None if uniform else rig.tension_max.tolist(),
                        "groups": {g: np.flatnonzero(mask).tolist() for g, mask in rig.groups.items()}},
-            "platform": {"mass": rig.mass, "com": rig.com.tolist(), "inertia": _rows(rig.inertia),
-                         "box": (2.0 * box).tolist()},
+            "platform": {"mass_model": "fixed", "mass": rig.mass, "com": rig.com.tolist(),
+                         "inertia": _rows(rig.inertia), "box": (2.0 * box).tolist(), **no_parts},
             "frame": {"bounds": _rows(rig.bounds), "floor_z": rig.floor_z},
             "home": {"position": rig.home.tolist(), "rpy_deg": np.rad2deg(rig.home_rpy).tolist()},
             "cable": cable, "tension": tension}

@@ -8,9 +8,8 @@ from pipeline import schemas
 from pipeline.engine.config import missing_keys
 from tests.reliability import harness
 
-# rig keeps Optional None for keys that a family does not use (see pipeline/rig/config.py)
-GROUPS = ("bound", "calibration", "camera", "controller", "landing", "plant", "report", "s4", "sensors", "ship",
-          "trajectory", "workspace")
+GROUPS = ("bound", "calibration", "camera", "controller", "landing", "plant", "report", "rig", "s4", "sensors",
+          "ship", "trajectory", "workspace")
 
 
 def _leaves(node, prefix=""):

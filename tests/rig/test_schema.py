@@ -14,10 +14,10 @@ DESIGN_VALUES = {"d0": {}, "h1": {"height": 0.0125}, "h2": {"height": 0.0375}, "
 
 
 def _load(option: str):
-    """conf/rig/<option>.yaml over the schema (its defaults line dropped)."""
+    """conf/rig/<option>.yaml over its family's dataclass (its defaults line dropped)."""
     data = OmegaConf.load(CONF / "rig" / f"{option}.yaml")
     data.pop("defaults")
-    return OmegaConf.merge(OmegaConf.structured(schema.Schema), data)
+    return OmegaConf.merge(OmegaConf.structured(schema.KINDS[data.family]), data)
 
 
 def _cfg(**changes):
@@ -32,10 +32,21 @@ def _fails(match, **changes):
         typed("rig", _cfg(**changes))
 
 
-def test_the_schema_holds_no_default_values():
-    """One source: every value comes from conf/rig/*.yaml; the schema leaves the required keys missing."""
-    assert set(OmegaConf.missing_keys(OmegaConf.structured(schema.Schema))) == {
-        "name", "family", "gravity", "cable.diameter", "cable.youngs_modulus_pa"}
+@pytest.mark.parametrize("family,own", [
+    ("cube", {"frame.size", "platform.width", "platform.height", "platform.attach_offset", "tension.min",
+              "tension.max"}),
+    ("explicit", {"cables.anchors", "cables.attachments", "cables.tension_min", "cables.tension_max", "cables.groups",
+                  "platform.com", "platform.inertia", "platform.box", "tension.min", "tension.max", "frame.bounds",
+                  "frame.floor_z", "home.position", "home.rpy_deg"}),
+    ("caspr", {"file", "cable_set", "platform.box", "tension.min", "tension.max", "frame.bounds", "frame.floor_z",
+               "home.position", "home.rpy_deg"})])
+def test_each_family_holds_its_own_keys_and_no_default_values(family, own):
+    """One source: every value comes from conf/rig/*.yaml, each family's dataclass has only its keys (no flat
+    union with unused keys), all left missing."""
+    common = {"name", "family", "gravity", "cable.diameter", "cable.youngs_modulus_pa"}
+    mass_model = {f"platform.{k}" for k in ("mass_model", "mass", "deck", "hardware", "parts")}
+    expected = common | own | (mass_model if family != "caspr" else set())
+    assert set(OmegaConf.missing_keys(OmegaConf.structured(schema.KINDS[family]))) == expected
 
 
 def test_d0_config_is_valid():
@@ -206,3 +217,36 @@ def test_cube_design_singular_at_home_is_refused():
     u /= np.linalg.norm(u, axis=1, keepdims=True)
     assert np.linalg.matrix_rank(np.vstack([u.T, np.cross(b, u).T])) == 5
     _fails(r"^rig\.platform: the structure matrix J is rank-deficient at the home pose", platform__attach_offset=0.0)
+
+
+def test_a_family_other_than_the_options_is_refused_by_name():
+    _fails(r"^rig\.family: must be cube for an option built on cube_schema; got 'explicit'", family="explicit")
+
+
+@pytest.mark.parametrize("parent,extra,key", [
+    ("d0", "cables:\n  anchors: [[0.0, 0.0, 0.45]]\n", "rig.cables"),
+    ("d0", "home:\n  position: [0.0, 0.0, 0.2]\n", "rig.home"),
+    ("explicit_d0", "frame:\n  size: 0.45\n", "rig.frame.size"),
+    ("ipanema_2", "platform:\n  mass_model: parts\n", "rig.platform.mass_model"),
+    ("ipanema_2", "cables:\n  groups: {upper: [0]}\n", "rig.cables")])
+def test_a_key_of_another_family_in_a_rig_yaml_is_refused_in_one_line(tmp_path, parent, extra, key):
+    """No flat union: a rig option file with a key its family's dataclass lacks stops composition, naming it."""
+    from pipeline.__main__ import user_error
+
+    rig = tmp_path / "rig"
+    rig.mkdir()
+    for path in (CONF / "rig").glob("*.yaml"):
+        (rig / path.name).symlink_to(path)
+    (rig / "bad.yaml").write_text(f"defaults:\n  - {parent}\n  - _self_\n\nname: bad\n{extra}")
+    (tmp_path / "config.yaml").write_text("defaults:\n  - rig: d0\n  - _self_\n")
+    with pytest.raises(Exception) as err:
+        _compose(tmp_path, "bad")
+    message = user_error(err.value)
+    assert message is not None and message.startswith(f"{key}: ") and "\n" not in message, message
+
+
+def test_a_key_of_another_family_on_the_command_line_is_refused_by_name():
+    from tests.reliability import harness
+
+    message = harness.outcome({"rig": "d0"}, ["+rig.file=data/caspr/IPAnema_2/IPAnema_2_cables.xml"])
+    assert message is not None and message.startswith("rig.file: "), message
