@@ -103,10 +103,16 @@ class MassModel:
 
 
 @dataclass
-class CubePlatform(MassModel):
+class CubeSizes:
     width: float = MISSING             # w (m): square top and bottom faces w × w
     height: float = MISSING            # h (m)
     attach_offset: float = MISSING     # c (m), the paper's "cable attachment point", in [0, w/2]
+
+
+@dataclass
+class CubePlatform(MassModel, CubeSizes):
+    """The cube's w × w × h platform, then its mass model (fields in that order: the deck's thickness may
+    interpolate the height, so a bad height is reported as itself first)."""
 
 
 @dataclass
