@@ -69,3 +69,27 @@ def test_rig_config_is_cube_for_the_family_and_explicit_otherwise():
     back = explicit_rig(cfg)
     for key in ARRAYS:
         assert np.allclose(getattr(back, key), getattr(r, key)), key
+
+
+def test_a_parts_model_cube_finalist_config_rebuilds_its_rig():
+    """A paper-family design under the base's parts model is written as a cube config of the design's own sizes
+    and ``mass_model: parts``, which builds the rig the search scored (same points, mass, CoM, inertia)."""
+    from omegaconf import OmegaConf
+
+    from pipeline.engine.config import compose_group, typed
+    from pipeline.rig import rig_from_dict
+
+    ref = d0()
+    platform = compose_group("rig", "d0")["platform"]
+    base = space.Base.of(ref, {**platform, "deck": {**platform["deck"], "thickness_m": 0.005}})
+    d = space.from_choices(0.15, 0.05, 0.5, space.pattern_kinds("cross"))
+    rig = space.design_rig("p", d, base)
+    cfg = space.rig_config("p", d, rig, base.parts)
+    assert cfg["defaults"][0] == "cube_schema" and cfg["platform"]["mass_model"] == "parts"
+    assert (cfg["platform"]["width"], cfg["platform"]["height"]) == (0.15, 0.05)
+    plain = {k: v for k, v in cfg.items() if k != "defaults"}
+    typed("rig", OmegaConf.create(plain))          # every key of CubeRig, valid
+    back = rig_from_dict(plain)
+    for key in ARRAYS:
+        assert np.allclose(getattr(back, key), getattr(rig, key), rtol=1e-12, atol=1e-15), key
+    assert back.mass == pytest.approx(rig.mass, rel=1e-12) and back.mass != pytest.approx(ref.mass)
