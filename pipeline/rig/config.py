@@ -74,8 +74,8 @@ class Frame:
 class Home:
     """The home pose of a rig described by its points (explicit, caspr)."""
 
-    position: list[float] | None = MISSING  # [x, y, z] of the body frame (m); null: the family's default
-    rpy_deg: list[float] | None = MISSING   # [roll, pitch, yaw] (R = Rz Ry Rx), degrees; null: the family's default
+    position: list[float] | None = MISSING  # [x, y, z] of the body frame (m); null: frame centre | CASPR's q_initial
+    rpy_deg: list[float] | None = MISSING   # [roll, pitch, yaw] (R = Rz Ry Rx), degrees; null: level | q_initial
 
 
 @dataclass
