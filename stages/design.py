@@ -61,19 +61,19 @@ def run(ctx: StageContext) -> dict[str, Any]:
     start = time.perf_counter()
     held_cases = study.held_out_cases(ctx.cfg.trajectory.as_dict(), cfg.held_out_orientations, cfg.seed)
     held_setup = replace(setup(cfg.final_grid_step_m, len(reference.t), builder=False), cases=held_cases)
-    final, verdict = study.finals(setup(cfg.final_grid_step_m, ref.final_stride, builder=False), held_setup, base,
-                                  paper, final_designs, cfg)
+    final, reading, verdict = study.finals(setup(cfg.final_grid_step_m, ref.final_stride, builder=False), held_setup,
+                                           paper, final_designs, cfg.workers)
     final_s = time.perf_counter() - start
-    _write(ctx, trials, names, chosen, final_designs, final, base, verdict, cfg, paper)
+    _write(ctx, trials, names, chosen, final_designs, final, reading, base, verdict, cfg, paper)
     return study.metrics(name, path, names, constraints_met, trials, evaluated, before, search_s, final_s, cfg,
-                         front, final_designs, chosen, final, paper, verdict)
+                         front, final_designs, chosen, final, reading, paper, verdict)
 
 
 def _write(ctx: StageContext, trials: list, names: list[str], chosen: list, final_designs: dict[str, space.Design],
-           final: dict[str, Any], base: space.Base, verdict: dict[str, Any], cfg: DesignConfig,
-           paper: dict[str, space.Design]) -> None:
+           final: dict[str, Any], reading: dict[str, Any], base: space.Base, verdict: dict[str, Any],
+           cfg: DesignConfig, paper: dict[str, space.Design]) -> None:
     ctx.csv("trials", pd.DataFrame(study.trials_rows(trials, names)))
-    ctx.csv("finalists_vs_table_3_2", pd.DataFrame(study.finalists_rows(final, paper, verdict)))
+    ctx.csv("finalists_vs_table_3_2", pd.DataFrame(study.finalists_rows(final, reading, paper, verdict)))
     conf = ctx.out / "conf" / "rig"
     conf.mkdir(parents=True, exist_ok=True)
     for n, d in final_designs.items():

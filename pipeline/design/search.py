@@ -16,7 +16,7 @@ import time
 import warnings
 from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import Executor, ProcessPoolExecutor
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -42,8 +42,9 @@ from pipeline.design.space import (
     pattern_kinds,
 )
 from pipeline.motion.trajectory import Trajectory
-from pipeline.rig.geometry import RigError
+from pipeline.rig.geometry import Rig, RigError
 from pipeline.rig.parts import Drone, loaded
+from pipeline.rig.rotation import rotation_rpy
 
 OBJECTIVES = {"worst_case_pct": "maximize", "reference_infeasible_pct": "minimize",
               "wrench_worst_case_pct": "maximize"}
@@ -84,6 +85,8 @@ class Setup:
     payload_model: str = "point_mass"           # landing.payload: point_mass | rigid (pipeline.rig.parts.loaded)
     builder: bool = True                        # refuse (INVALID) what a builder would; False: report it only
     deck_margin: float = 0.0                    # landing.drone.deck_margin_m
+    outline: bool = True                        # False: the base's parts may reach past a small deck (mass only)
+    drone_volume: bool = True                   # False: cables may cross a landed drone (the paper's reading)
 
 
 def suggest(trial: Trial, space: Space) -> Design:
@@ -129,17 +132,20 @@ def params_of(design: Design, space: Space, pattern: str = "cross") -> dict[str,
 
 
 def evaluate(design: Design, setup: Setup, name: str = "candidate") -> dict[str, Any]:
-    """The objectives of one design: per-case feasible % (and within the rig's limits) on setup.positions, the
-    reference's infeasible % within [setup.tension_min, setup.tension_max]; ``error`` when it is no rig."""
+    """The objectives of one design: per-case feasible % (and within the rig's limits, and without the drone's
+    volume) on setup.positions, the reference's infeasible % within [setup.tension_min, setup.tension_max];
+    ``error`` when it is no rig (or, with ``setup.builder``, one a builder would refuse)."""
     why = deck_violation(design, setup) or (builder_violation(design, setup.base) if setup.base.parts else None)
     mass_model = "parts" if setup.base.parts is not None else "fixed"
     try:
-        rig = design_rig(name, design, setup.base, check_builder=False)
+        rig = design_rig(name, design, setup.base if setup.outline else unbounded(setup.base), check_builder=False)
     except RigError as exc:
         return {**INVALID, "error": str(exc)}
+    box = carried_box(rig, setup)
+    why = why or (drone_route_violation(rig, design, box) if box is not None else None)
     if why is not None and setup.builder:
         return {**INVALID, "error": why}
-    shares = objectives.workspace_shares(rig, setup.positions, setup.cases, setup.frame_section)
+    shares = objectives.workspace_shares(rig, setup.positions, setup.cases, setup.frame_section, box)
     kg, t_land = setup.payload
     if setup.drone is not None and kg > 0:
         bad = objectives.reference_infeasible(rig, setup.reference, setup.tension_min, setup.tension_max,
@@ -154,7 +160,9 @@ def evaluate(design: Design, setup: Setup, name: str = "candidate") -> dict[str,
             "mass_kg": round(rig.mass, 6), "worst_case_pct": shares.worst,
             "reference_infeasible_pct": round(100.0 * float(bad.mean()), 3),
             "wrench_worst_case_pct": shares.worst_wrench, "feasible_pct": shares.feasible_pct,
-            "feasible_wrench_pct": shares.feasible_wrench_pct}
+            "feasible_wrench_pct": shares.feasible_wrench_pct,
+            "worst_case_ignoring_drone_pct": min(shares.ignoring_drone_pct),
+            "feasible_ignoring_drone_pct": shares.ignoring_drone_pct}
 
 
 def deck_violation(design: Design, setup: Setup) -> str | None:
@@ -167,25 +175,60 @@ def deck_violation(design: Design, setup: Setup) -> str | None:
         f"({need:.4g} m, landing.drone.feet_m and deck_margin_m)")
 
 
-_SETUP: Setup | None = None
+def unbounded(base: Base) -> Base:
+    """The base with its lumped parts allowed past the deck's outline (``deck.overhang_m`` infinite): the parts
+    model's mass, CoM and inertia of a deck too small for the base's electronics (the paper's 5 cm W1)."""
+    if base.parts is None:
+        return base
+    return replace(base, parts={**base.parts, "deck": {**(base.parts.get("deck") or {}), "overhang_m": float("inf")}})
 
 
-def _init(setup: Setup) -> None:
-    global _SETUP
-    _SETUP = setup
+def carried_box(rig: Rig, setup: Setup) -> tuple[np.ndarray, np.ndarray] | None:
+    """The landed rigid drone's body-frame box (objectives.drone_box) when the setup carries one, else None."""
+    if (not setup.drone_volume or setup.drone is None or setup.payload_model != "rigid" or setup.payload[0] <= 0
+            or rig.platform_box is None):
+        return None
+    return objectives.drone_box(setup.drone, rig.platform_box)
+
+
+def drone_route_violation(rig: Rig, design: Design, box: tuple[np.ndarray, np.ndarray]) -> str | None:
+    """A cable running through the landed drone's volume at home (a builder routes none across the landing spot),
+    as one line; None when every cable clears it."""
+    hit = objectives.cable_box_contact(rig, rig.home[None], rotation_rpy(rig.home_rpy)[0], *box)[0]
+    if not hit.any():
+        return None
+    i = int(np.flatnonzero(hit)[0])
+    return (f"design.patterns: at home cable {i} ({design.kinds[i]} attachment at "
+            f"{np.round(rig.attachments[i], 4).tolist()} m) runs through the landed drone's volume "
+            f"({np.round(box[0], 4).tolist()} .. {np.round(box[1], 4).tolist()} m, body frame; landing.drone.feet_m, "
+            "com_height_m); attach it outside the drone's footprint")
+
+
+_SETUPS: dict[str, Setup] = {}
+
+
+def _init(setups: dict[str, Setup]) -> None:
+    _SETUPS.clear()
+    _SETUPS.update(setups)
 
 
 def evaluate_in_worker(design: Design) -> dict[str, Any]:
-    """:func:`evaluate` with the Setup of this worker process (:func:`pool`)."""
-    assert _SETUP is not None
-    return evaluate(design, _SETUP)
+    """:func:`evaluate` with the (only) Setup of this worker process (:func:`pool`)."""
+    (setup,) = _SETUPS.values()
+    return evaluate(design, setup)
 
 
-def pool(setup: Setup, workers: int) -> ProcessPoolExecutor:
+def evaluate_job(job: tuple[str, Design]) -> dict[str, Any]:
+    """:func:`evaluate` of design ``job[1]`` with this worker's Setup named ``job[0]`` (:func:`pool`)."""
+    return evaluate(job[1], _SETUPS[job[0]])
+
+
+def pool(setup: Setup | dict[str, Setup], workers: int) -> ProcessPoolExecutor:
     """``workers`` processes (forked; numpy's small-array work holds the GIL, so threads do not scale here),
-    each holding ``setup``."""
+    each holding ``setup`` (or the named setups of :func:`evaluate_job`)."""
+    setups = setup if isinstance(setup, dict) else {"search": setup}
     return ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork"), initializer=_init,
-                               initargs=(setup,))
+                               initargs=(setups,))
 
 
 def study_name(fingerprint: dict[str, Any]) -> str:

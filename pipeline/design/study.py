@@ -31,7 +31,8 @@ SEARCH_ONLY = ("n_trials", "finalists_max", "final_grid_step_m", "storage")
 """design keys that do not change any trial (left out of the study's name)."""
 
 RESULT_KEYS = ("worst_case_pct", "reference_infeasible_pct", "wrench_worst_case_pct", "feasible_pct",
-               "feasible_wrench_pct", "error", "buildable", "builder", "mass_model", "mass_kg")
+               "feasible_wrench_pct", "worst_case_ignoring_drone_pct", "feasible_ignoring_drone_pct", "error",
+               "buildable", "builder", "mass_model", "mass_kg")
 
 
 def check(cfg: DesignConfig, base: space.Base, bounds: np.ndarray) -> None:
@@ -73,16 +74,19 @@ def progress(names: list[str], n_trials: int, study: optuna.Study, seconds: floa
              len(done), n_trials, len(front), max(t.values[0] for t in done), min(t.values[1] for t in done), seconds)
 
 
-def reevaluate(setup: search.Setup, designs: dict[str, space.Design], workers: int, step: float) -> dict[str, Any]:
-    """Every design of ``designs`` evaluated on ``setup`` (in ``workers`` processes)."""
-    log.info("[design] re-evaluating %d designs on the %g m grid, every %d reference samples", len(designs), step,
-             setup.stride)
+def reevaluate(setups: dict[str, search.Setup], jobs: list[tuple[str, str, space.Design]], workers: int
+               ) -> dict[tuple[str, str], dict[str, Any]]:
+    """Every job (setup name, design name, design) evaluated on its setup, in one pool of ``workers`` processes
+    (one map over all jobs keeps both workers busy to the end); keyed by (setup name, design name)."""
+    log.info("[design] re-evaluating %d design x setup jobs (%s)", len(jobs),
+             ", ".join(f"{k}: {sum(j[0] == k for j in jobs)}" for k in setups))
+    pairs = [(k, d) for k, _, d in jobs]
     if workers > 1:
-        with search.pool(setup, workers) as ex:
-            results = list(ex.map(search.evaluate_in_worker, designs.values()))
+        with search.pool(setups, workers) as ex:
+            results = list(ex.map(search.evaluate_job, pairs))
     else:
-        results = [search.evaluate(d, setup) for d in designs.values()]
-    return dict(zip(designs, results, strict=True))
+        results = [search.evaluate(d, setups[k]) for k, d in pairs]
+    return {(k, n): r for (k, n, _), r in zip(jobs, results, strict=True)}
 
 
 def held_out_cases(traj: dict[str, Any], n: int, seed: int) -> list[list[float]]:
@@ -109,18 +113,28 @@ def trials_rows(trials: list, names: list[str]) -> list[dict[str, Any]]:
              "error": t.user_attrs.get("error", "")} for t in trials]
 
 
-def finalists_rows(final: dict[str, Any], paper: dict[str, space.Design], verdict: dict[str, Any]
-                   ) -> list[dict[str, Any]]:
-    """finalists_vs_table_3_2.csv: per design its per-case feasible shares, both objectives and its leads."""
+def finalists_rows(final: dict[str, Any], reading: dict[str, Any], paper: dict[str, space.Design],
+                   verdict: dict[str, Any]) -> list[dict[str, Any]]:
+    """finalists_vs_table_3_2.csv: per design and conditions (targets.conditions) its per-case feasible shares,
+    both objectives and, for a finalist, its leads over the seven under each comparison."""
+    lenient, old = verdict["seven_not_charged_drone_volume"], verdict["paper_reading"]
     table = []
-    for n, r in final.items():
-        row = {"design": n, "kind": "Table 3.2" if n in paper else "finalist"}
-        row |= {f"case{k}_pct": v for k, v in enumerate(r.get("feasible_pct", []), 1)}
-        row |= {"worst_case_pct": r["worst_case_pct"], "reference_infeasible_pct": r["reference_infeasible_pct"],
-                "buildable": r.get("buildable"),
-                "lead_over_best_of_seven_pp": verdict["lead_pp"].get(n),
-                "held_out_lead_pp": verdict["held_out"]["lead_pp"].get(n)}
-        table.append(row)
+    for kind, results in (("Table 3.2, same conditions", {n: final[n] for n in paper}),
+                          ("Table 3.2, paper reading", reading),
+                          ("finalist", {n: r for n, r in final.items() if n not in paper})):
+        for n, r in results.items():
+            row = {"design": n, "kind": kind, "mass_model": r.get("mass_model"), "mass_kg": r.get("mass_kg")}
+            row |= {f"case{k}_pct": v for k, v in enumerate(r.get("feasible_pct", []), 1)}
+            row |= {"worst_case_pct": r["worst_case_pct"],
+                    "worst_case_ignoring_drone_pct": r.get("worst_case_ignoring_drone_pct"),
+                    "reference_infeasible_pct": r["reference_infeasible_pct"], "buildable": r.get("buildable"),
+                    "lead_over_best_of_seven_pp": verdict["lead_pp"].get(n) if kind == "finalist" else None,
+                    "held_out_lead_pp": verdict["held_out"]["lead_pp"].get(n) if kind == "finalist" else None,
+                    "lead_seven_not_charged_drone_pp": lenient["lead_pp"].get(n) if kind == "finalist" else None,
+                    "held_out_lead_seven_not_charged_drone_pp":
+                        lenient["held_out"]["lead_pp"].get(n) if kind == "finalist" else None,
+                    "lead_over_paper_reading_pp": old["lead_pp"].get(n) if kind == "finalist" else None}
+            table.append(row)
     return table
 
 
@@ -146,17 +160,51 @@ def search_front(optuna_study: optuna.Study, sp: search.Space, names: list[str],
     return evaluated, trials, search.pareto(trials, names, feasible_only=False), False
 
 
-def finals(final_setup: search.Setup, held_setup: search.Setup, base: space.Base, paper: dict[str, space.Design],
-           designs: dict[str, space.Design], cfg: DesignConfig) -> tuple[dict[str, Any], dict[str, Any]]:
-    """The seven paper designs (their fixed mass: their reproduction) and the finalists on the final grid and on
-    the held-out orientations; the verdict on issue 17's targets (pipeline.design.compare)."""
-    final, held = ({**reevaluate(replace(s, base=replace(base, parts=None)), paper, cfg.workers, cfg.final_grid_step_m),
-                    **reevaluate(s, designs, cfg.workers, cfg.final_grid_step_m)} for s in (final_setup, held_setup))
-    verdict = compare.targets({d: final[d] for d in paper}, {n: final[n] for n in designs}, LEAD_PP)
-    verdict["held_out"] = compare.held_out({d: held[d] for d in paper}, {n: held[n] for n in designs},
-                                           verdict["lead_pp"], LEAD_PP)
+CONDITIONS = {
+    "same": "the seven and the finalists alike: mass, CoM, inertia from the base rig's parts under the search's "
+            "deck (design.deck_thickness_m; on a deck too small for them the electronics reach past it: mass only), "
+            "the landing's drone (landing.payload) from landing.time_s in the reference, and in the cases no cable "
+            "through the landed rigid drone's volume",
+    "seven_not_charged_drone_volume": "as 'same', but the seven's cases ignore the drone's volume (their decks are "
+                                      "smaller than its feet, so charging it is the drone not fitting)",
+    "paper_reading": "the seven with the seed's fixed mass as a solid cuboid (Table 3.2's reading), cases without "
+                     "the drone's volume, the same drone in the reference; the finalists as in 'same'",
+}
+"""What each verdict of :func:`finals` compares (metrics targets.*.conditions)."""
+
+
+def _ignoring_drone(r: dict[str, Any]) -> dict[str, Any]:
+    return {**r, "feasible_pct": r["feasible_ignoring_drone_pct"], "worst_case_pct": r["worst_case_ignoring_drone_pct"]}
+
+
+def finals(final_setup: search.Setup, held_setup: search.Setup, paper: dict[str, space.Design],
+           designs: dict[str, space.Design], workers: int) -> tuple[dict[str, Any], dict[str, Any], dict[str, Any]]:
+    """The finalists and the seven paper designs on the final grid and on the held-out orientations under the same
+    conditions (CONDITIONS["same"]), and the seven in the paper's reading (fixed mass; the final grid only); the
+    verdicts on the issue's targets (pipeline.design.compare) for each comparison of CONDITIONS."""
+    fixed = replace(final_setup.base, parts=None)
+    setups = {"held": held_setup, "held_seven": replace(held_setup, outline=False), "final": final_setup,
+              "final_seven": replace(final_setup, outline=False),
+              "paper_reading": replace(final_setup, base=fixed, drone_volume=False)}
+    jobs = [(k, n, d) for stage in ("held", "final") for k, group in ((stage, designs), (f"{stage}_seven", paper))
+            for n, d in group.items()] + [("paper_reading", n, d) for n, d in paper.items()]
+    out = reevaluate(setups, jobs, workers)
+    final = {n: out["final", n] for n in designs} | {n: out["final_seven", n] for n in paper}
+    held = {n: out["held", n] for n in designs}
+    seven_held = {n: out["held_seven", n] for n in paper}
+    reading = {n: out["paper_reading", n] for n in paper}
+    fin = {n: final[n] for n in designs}
+    verdict = compare.targets({d: final[d] for d in paper}, fin, LEAD_PP)
+    verdict["held_out"] = compare.held_out(seven_held, held, verdict["lead_pp"], LEAD_PP)
     verdict["held_out"]["cases_rpy_deg"] = held_setup.cases
-    return final, verdict
+    verdict["conditions"] = CONDITIONS["same"]
+    lenient = compare.targets({d: _ignoring_drone(final[d]) for d in paper}, fin, LEAD_PP)
+    lenient["held_out"] = compare.held_out({d: _ignoring_drone(r) for d, r in seven_held.items()}, held,
+                                           lenient["lead_pp"], LEAD_PP)
+    lenient["conditions"] = CONDITIONS["seven_not_charged_drone_volume"]
+    verdict["seven_not_charged_drone_volume"] = lenient
+    verdict["paper_reading"] = {**compare.targets(reading, fin, LEAD_PP), "conditions": CONDITIONS["paper_reading"]}
+    return final, reading, verdict
 
 
 def pareto_points(trials: list, names: list[str], paper: dict[str, space.Design], designs: dict[str, space.Design],
@@ -203,8 +251,8 @@ def paper_designs(rig: Rig) -> dict[str, space.Design]:
 
 def metrics(name: str, path: Path, names: list[str], constraints_met: bool, trials: list, evaluated: int,
             before: int, search_s: float, final_s: float, cfg: DesignConfig, front: list,
-            designs: dict[str, space.Design], chosen: list, final: dict[str, Any], paper: dict[str, space.Design],
-            verdict: dict[str, Any]) -> dict[str, Any]:
+            designs: dict[str, space.Design], chosen: list, final: dict[str, Any], reading: dict[str, Any],
+            paper: dict[str, space.Design], verdict: dict[str, Any]) -> dict[str, Any]:
     """The design stage's metrics.json."""
     return {
         "study": name, "storage": str(path), "objectives": names, "constraints_met": constraints_met,
@@ -217,5 +265,6 @@ def metrics(name: str, path: Path, names: list[str], constraints_met: bool, tria
                                                      **plain(final[n])}
                                                  for n, t in zip(designs, chosen, strict=True)},
         "paper_designs": {d: plain(final[d]) for d in paper},
+        "paper_designs_paper_reading": {d: plain(reading[d]) for d in paper},
         "targets": verdict,
     }

@@ -34,9 +34,9 @@ def test_metrics_and_artifacts(first):
     assert 1 <= len(m["finalists"]) <= 2 and set(m["paper_designs"]) == set(PAPER)
     assert "[design] trials 4/4" in proc.stderr + proc.stdout
     table = pd.read_csv(run / "design" / "finalists_vs_table_3_2.csv")
-    assert table["design"].tolist() == PAPER + list(m["finalists"])
+    assert table["design"].tolist() == PAPER + PAPER + list(m["finalists"])   # same conditions, paper reading
     assert {"case1_pct", "case2_pct", "worst_case_pct", "reference_infeasible_pct"} <= set(table.columns)
-    best = table[table["kind"] == "Table 3.2"][["case1_pct", "case2_pct"]].max()
+    best = table[table["kind"] == "Table 3.2, same conditions"][["case1_pct", "case2_pct"]].max()
     assert m["targets"]["best_of_seven_per_case_pct"] == pytest.approx(best.tolist())
     for name, f in m["finalists"].items():
         lead = min(f["feasible_pct"][k] - best.iloc[k] for k in range(2))
