@@ -161,8 +161,9 @@ def search_front(optuna_study: optuna.Study, sp: search.Space, names: list[str],
 
 
 CONDITIONS = {
-    "same": "the seven and the finalists alike: mass, CoM, inertia from the base rig's parts under the search's "
-            "deck (design.deck_thickness_m; on a deck too small for them the electronics reach past it: mass only), "
+    "same": "the seven and the finalists alike: mass, CoM, inertia as design.mass_model gives them (parts: the base "
+            "rig's parts under the search's design.deck_thickness_m deck; on a deck too small for them the "
+            "electronics reach past it, for the mass only), "
             "the landing's drone (landing.payload) from landing.time_s in the reference, and in the cases no cable "
             "through the landed rigid drone's volume",
     "seven_not_charged_drone_volume": "as 'same', but the seven's cases ignore the drone's volume (their decks are "

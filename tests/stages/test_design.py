@@ -117,6 +117,10 @@ def test_parts_and_rigid_drone_finalists_are_buildable(tmp_path):
     assert m["finalists"] and all(f["buildable"] and f["mass_model"] == "parts" for f in m["finalists"].values())
     assert set(m["targets"]["held_out"]["lead_pp"]) == set(m["finalists"])
     assert len(m["targets"]["held_out"]["cases_rpy_deg"]) == 2
+    # the seven under the finalists' conditions (their own parts) and in the paper's reading (fixed 0.858 kg)
+    assert {r["mass_model"] for r in m["paper_designs"].values()} == {"parts"}
+    assert {r["mass_kg"] for r in m["paper_designs_paper_reading"].values()} == {0.858}
+    assert {"seven_not_charged_drone_volume", "paper_reading"} <= set(m["targets"])
     land = compose_group("landing", "drone_1kg")
     feet = np.ptp(np.array(land["drone"]["feet_m"]), axis=0).max() + 2 * land["drone"]["deck_margin_m"]
     for name in m["finalists"]:
