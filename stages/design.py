@@ -11,11 +11,11 @@ import optuna
 import pandas as pd
 from omegaconf import OmegaConf
 
-from pipeline.design import figures, search, space, study
+from pipeline.design import figures, objectives, search, space, study
 from pipeline.design.config import DesignConfig
-from pipeline.design.objectives import scaled_rotations
 from pipeline.engine.runner import StageContext, code_digest, stage
 from pipeline.motion.params import from_params
+from pipeline.rig.parts import Drone
 from pipeline.rig.workspace import grid_positions
 
 log = logging.getLogger(__name__)
@@ -31,7 +31,7 @@ def run(ctx: StageContext) -> dict[str, Any]:
     base = study.base(cfg, rig_cfg, base_rig)
     drone, margin = study.drone(cfg, lcfg)
     names = list(cfg.objectives)
-    reference = scaled_rotations(from_params(ctx.cfg.trajectory), ref.rotation_scale)
+    reference = objectives.scaled_rotations(from_params(ctx.cfg.trajectory), ref.rotation_scale)
 
     def setup(step: float, stride: int, builder: bool = True) -> search.Setup:
         return search.Setup(base, grid_positions(base_rig.bounds, step, ws["grid"]), ws["cases"],
@@ -64,14 +64,14 @@ def run(ctx: StageContext) -> dict[str, Any]:
     final, reading, verdict = study.finals(setup(cfg.final_grid_step_m, ref.final_stride, builder=False), held_setup,
                                            paper, final_designs, cfg.workers)
     final_s = time.perf_counter() - start
-    _write(ctx, trials, names, chosen, final_designs, final, reading, base, verdict, cfg, paper)
+    _write(ctx, trials, names, chosen, final_designs, final, reading, base, verdict, cfg, paper, drone)
     return study.metrics(name, path, names, constraints_met, trials, evaluated, before, search_s, final_s, cfg,
                          front, final_designs, chosen, final, reading, paper, verdict)
 
 
 def _write(ctx: StageContext, trials: list, names: list[str], chosen: list, final_designs: dict[str, space.Design],
            final: dict[str, Any], reading: dict[str, Any], base: space.Base, verdict: dict[str, Any],
-           cfg: DesignConfig, paper: dict[str, space.Design]) -> None:
+           cfg: DesignConfig, paper: dict[str, space.Design], drone: Drone | None) -> None:
     ctx.csv("trials", pd.DataFrame(study.trials_rows(trials, names)))
     ctx.csv("finalists_vs_table_3_2", pd.DataFrame(study.finalists_rows(final, reading, paper, verdict)))
     conf = ctx.out / "conf" / "rig"
@@ -81,10 +81,11 @@ def _write(ctx: StageContext, trials: list, names: list[str], chosen: list, fina
         about = ", ".join(f"{k} {v}" for k, v in space.describe(d).items())
         (conf / f"{n}.yaml").write_text(f"# Design-search finalist {n} (study {cfg.storage}): {about}\n"
                                         + OmegaConf.to_yaml(OmegaConf.create(space.rig_config(n, d, rig, base.parts))))
-        ctx.figure(f"rig_{n}", figures.rig_figure(rig, n, d.kinds),
+        box = objectives.drone_box(drone, rig.platform_box) if drone and rig.platform_box is not None else None
+        ctx.figure(f"rig_{n}", figures.rig_figure(rig, n, d.kinds, box),
                    f"Finalist {n}: the rig at home (frame, cables, platform) and its platform with the attachment "
                    f"point of each cable (w = {d.width * 1e3:.1f} mm, h = {d.height * 1e3:.1f} mm, "
-                   f"c = {d.attach_offset * 1e3:.1f} mm).")
+                   f"c = {d.attach_offset * 1e3:.1f} mm); blue: the landed rigid drone's box, if any.")
     pts, front, labelled, finals = study.pareto_points(trials, names, paper, final_designs, chosen)
     ref = cfg.reference
     ctx.figure("pareto_front", figures.pareto_figure(pts, front, labelled, finals, cfg.grid_step_m),

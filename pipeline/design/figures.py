@@ -46,16 +46,21 @@ def pareto_figure(points: np.ndarray, front: np.ndarray, labelled: Mapping[str, 
     return fig
 
 
-def _platform(ax, rig: Rig, p: np.ndarray) -> None:
+def _platform(ax, rig: Rig, p: np.ndarray, carried: tuple[np.ndarray, np.ndarray] | None) -> None:
     assert rig.platform_box is not None   # a design's rig has its platform box
-    corners = p + box_corners(rig.platform_box)
-    ax.add_collection3d(Poly3DCollection([corners[list(f)] for f in FACES], facecolor="tab:orange", alpha=0.35,
-                                         edgecolor="k", linewidth=0.5))
+    boxes = [(p + box_corners(rig.platform_box), "tab:orange", 0.35)]
+    if carried is not None:                # the landed drone's box (body frame = world frame at home)
+        lo, hi = carried
+        boxes.append((p + (lo + hi) / 2 + box_corners((hi - lo) / 2), "tab:blue", 0.12))
+    for corners, color, alpha in boxes:
+        ax.add_collection3d(Poly3DCollection([corners[list(f)] for f in FACES], facecolor=color, alpha=alpha,
+                                             edgecolor="k", linewidth=0.5))
 
 
-def rig_figure(rig: Rig, title: str, kinds: Sequence[str]) -> Figure:
-    """Left: the rig at home (frame, cables, platform); right: the platform close up with its attachment points
-    (numbered, kind in the legend) and the first part of each cable."""
+def rig_figure(rig: Rig, title: str, kinds: Sequence[str],
+               carried: tuple[np.ndarray, np.ndarray] | None = None) -> Figure:
+    """Left: the rig at home (frame, cables, platform and, ``carried``, the landed drone's box); right: the
+    platform close up with its attachment points (numbered, kind in the legend) and the first part of each cable."""
     fig = plt.figure(figsize=(11, 5))
     p = np.asarray(rig.home)
     seg = cable_segments(rig, p, np.eye(3)).reshape(-1, 2, 3)
@@ -66,11 +71,11 @@ def rig_figure(rig: Rig, title: str, kinds: Sequence[str]) -> Figure:
         ax.plot(*np.c_[a, b], c="0.4", lw=1)
     for i, (a, b) in enumerate(seg):
         ax.plot(*np.c_[a, b], c=colors[i], lw=1)
-    _platform(ax, rig, p)
+    _platform(ax, rig, p, carried)
     ax.set_box_aspect(np.ptp(rig.bounds, axis=1))
     ax.set_title(f"{title}: rig at home", fontsize=9)
     ax2 = fig.add_subplot(1, 2, 2, projection="3d")
-    _platform(ax2, rig, p)
+    _platform(ax2, rig, p, carried)
     assert rig.platform_box is not None
     reach = 1.5 * float(np.max(rig.platform_box))
     for i, (a, b) in enumerate(seg):
