@@ -34,9 +34,9 @@ def test_metrics_and_artifacts(first):
     assert 1 <= len(m["finalists"]) <= 2 and set(m["paper_designs"]) == set(PAPER)
     assert "[design] trials 4/4" in proc.stderr + proc.stdout
     table = pd.read_csv(run / "design" / "finalists_vs_table_3_2.csv")
-    assert table["design"].tolist() == PAPER + list(m["finalists"])
+    assert table["design"].tolist() == PAPER + PAPER + list(m["finalists"])   # same conditions, paper reading
     assert {"case1_pct", "case2_pct", "worst_case_pct", "reference_infeasible_pct"} <= set(table.columns)
-    best = table[table["kind"] == "Table 3.2"][["case1_pct", "case2_pct"]].max()
+    best = table[table["kind"] == "Table 3.2, same conditions"][["case1_pct", "case2_pct"]].max()
     assert m["targets"]["best_of_seven_per_case_pct"] == pytest.approx(best.tolist())
     for name, f in m["finalists"].items():
         lead = min(f["feasible_pct"][k] - best.iloc[k] for k in range(2))
@@ -117,6 +117,10 @@ def test_parts_and_rigid_drone_finalists_are_buildable(tmp_path):
     assert m["finalists"] and all(f["buildable"] and f["mass_model"] == "parts" for f in m["finalists"].values())
     assert set(m["targets"]["held_out"]["lead_pp"]) == set(m["finalists"])
     assert len(m["targets"]["held_out"]["cases_rpy_deg"]) == 2
+    # the seven under the finalists' conditions (their own parts) and in the paper's reading (fixed 0.858 kg)
+    assert {r["mass_model"] for r in m["paper_designs"].values()} == {"parts"}
+    assert {r["mass_kg"] for r in m["paper_designs_paper_reading"].values()} == {0.858}
+    assert {"seven_not_charged_drone_volume", "paper_reading"} <= set(m["targets"])
     land = compose_group("landing", "drone_1kg")
     feet = np.ptp(np.array(land["drone"]["feet_m"]), axis=0).max() + 2 * land["drone"]["deck_margin_m"]
     for name in m["finalists"]:
