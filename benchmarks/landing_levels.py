@@ -1,5 +1,6 @@
 """predictive's success and wait against its chance level, and what limits it: the chance rule fed (a) the Kalman
-forecast (predictive), (b) the true deck future with the hover error still sampled (a perfect deck forecast),
+forecast (predictive), (b) the true deck future with the hover error still sampled (conditioned on the drone's estimate of it now, as
+predictive: a perfect deck forecast),
 (c) the true future of both (the oracle). One pass per sea records each frame's predicted probability; a level's
 decision is the first frame at or above it, then landed in truth (pipeline.landing.experiment.touchdown).
 
@@ -59,9 +60,10 @@ def sea(seed: int) -> dict[str, Any]:
         e = st.rpy(k)
         fc.update(e)
         tk = float(st.t[k])
-        got = td(fc, float(e[2]))
+        noise = td.hover(k, d.hover[st.j[k]])
+        got = td(fc, float(e[2]), noise)
         deck = np.column_stack([np.interp(tk + td.tau, d.t, d.x[:, 3 + i]) for i in range(3)])
-        perfect = predict(td.tau, td.h, np.broadcast_to(deck, td.noise.shape), td.noise[..., :2], td.noise[..., 2],
+        perfect = predict(td.tau, td.h, np.broadcast_to(deck, noise.shape), noise[..., :2], noise[..., 2],
                           w.feet, home, s.limits)
         P[k] = (np.nan if got is None else got.prob), perfect.prob, truth(w, d, tk).prob
     out: dict[str, Any] = {}
@@ -81,7 +83,13 @@ def main() -> None:
     ap.add_argument("overrides", nargs="*")
     a = ap.parse_args()
     s = setup(a.overrides)
-    res = montecarlo._map(s, sea, [s.landing.seed + i for i in range(a.seas)], a.processes)
+    seeds = [s.landing.seed + i for i in range(a.seas)]
+    f = s.landing.forecast
+    if f.calibration_seas:
+        s, cal = montecarlo.calibrate(s, list(range(f.calibration_seed, f.calibration_seed + f.calibration_seas)),
+                                      seeds[:f.compare_seas], a.processes)
+        print("calibration", cal)
+    res = montecarlo._map(s, sea, seeds, a.processes)
     print(f"{a.seas} seas from {s.landing.seed}, overrides {a.overrides or 'none'}")
     for src in SOURCES:
         for lv in LEVELS:

@@ -58,6 +58,10 @@ def run(ctx: StageContext) -> dict:
     seeds = [L.seed + i for i in range(min(L.forecast.compare_seas, L.landings))]
     compare = montecarlo.compare_forecasts(setup, seeds, L.processes)
     setup = montecarlo.with_forecast(setup, compare["pick"] if L.forecast.model == "auto" else L.forecast.model)
+    f = L.forecast
+    if f.calibration_seas:       # held out: the compare seas (scored by the landings, never fitted on)
+        setup, compare["calibration"] = montecarlo.calibrate(
+            setup, list(range(f.calibration_seed, f.calibration_seed + f.calibration_seas)), seeds, L.processes)
     rows, detail, estimation = montecarlo.run(setup, L.processes)
     summary = montecarlo.summary(rows, list(L.policies))
     ctx.table("landings", pd.DataFrame(rows))

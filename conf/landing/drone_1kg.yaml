@@ -32,6 +32,8 @@ hover:
   altitude_m: 0.3       # camera 0.3 m above the deck: the 8 cm marker circle spans ~1/3 of the 31.1° image height
   noise_m: 0.003        # ASSUMED position-hold error std per axis (an indoor drone on motion capture: mm level)
   noise_time_s: 1.0     # ASSUMED correlation time of that error
+  known_position_std_m: 0.0005   # ASSUMED: the drone's own estimate of that error (motion capture, sub-mm) and of
+  known_velocity_std_m_s: 0.002  #   its rate (filtered, ~2/3 of the 3 mm/s rate std); predictive conditions on them
 markers:                # the camera group's pattern shrunk onto D0's 0.10 m deck (the seed's 1 m at 5 m, 1/10 at 0.5 m)
   circle_diameter_m: 0.08
   marker_diameter_m: 0.008
@@ -58,6 +60,8 @@ forecast:
   ar_min_frames: 100    # 10 s of history before the online AR fit
   compare_seas: 4
   spectral_seed: 1000   # a sea outside the landings' seeds: its component amplitudes (no phases) = the spectrum
+  calibration_seed: 2000   # seas 2000..2007 (outside the landings): the forecast's path covariance scaled per angle
+  calibration_seas: 8      #   and horizon to its RMS error there (0: uncalibrated)
 output:
   mcap_frames: 20
   mcap_rate_hz: 20.0

@@ -48,6 +48,8 @@ class Hover:
     altitude_m: float = MISSING        # camera height above the deck's top face at home
     noise_m: float = MISSING           # std of its position-hold error, each axis (m)
     noise_time_s: float = MISSING      # correlation time of that error (first-order Gauss-Markov)
+    known_position_std_m: float = MISSING     # error of the drone's own estimate of that error (predictive conditions
+    known_velocity_std_m_s: float = MISSING   #   the future error on it), position and rate, each axis
 
 
 @dataclass
@@ -98,6 +100,8 @@ class Forecast:
     ar_min_frames: int = MISSING       # frames of history before the online AR model is fitted
     compare_seas: int = MISSING        # seas (the first ones) whose full hover record scores ar vs spectral
     spectral_seed: int = MISSING       # the sea seed whose component amplitudes (no phases) give the spectral model
+    calibration_seed: int = MISSING    # seas calibration_seed .. + calibration_seas - 1 (outside the landings) scale
+    calibration_seas: int = MISSING    #   the forecast covariance per angle and horizon to their RMS error; 0 = off
 
 
 @dataclass
@@ -175,11 +179,13 @@ class Landing:
             v = _get(d, key)
             require(isinstance(v, int) and not isinstance(v, bool) and v >= 1, f"landing.{key}",
                     f"must be an integer >= 1, got {v!r}")
-        for key in ("seed", "forecast.spectral_seed", "output.mcap_frames"):
+        for key in ("seed", "forecast.spectral_seed", "forecast.calibration_seed", "forecast.calibration_seas",
+                    "output.mcap_frames"):
             v = _get(d, key)
             require(isinstance(v, int) and not isinstance(v, bool) and v >= 0, f"landing.{key}",
                     f"must be an integer >= 0, got {v!r}")
         positive(d, GROUP, "after_s", "hover.max_wait_s", "hover.altitude_m", "hover.noise_time_s",
+                 "hover.known_position_std_m", "hover.known_velocity_std_m_s",
                  "markers.circle_diameter_m", "markers.marker_diameter_m", "descent.time_s", "descent.flare_m",
                  "descent.touchdown_speed_m_s", "gear.stiffness_n_m",
                  "gear.damping_n_s_m", "forecast.measurement_std_deg", "output.mcap_rate_hz")
@@ -190,6 +196,11 @@ class Landing:
         require(self.forecast.order < self.forecast.ar_min_frames, "landing.forecast.ar_min_frames",
                 f"must exceed landing.forecast.order = {self.forecast.order} (the AR fit needs more frames than "
                 f"coefficients); got {self.forecast.ar_min_frames}")
+        f = self.forecast
+        require(f.calibration_seas == 0 or f.calibration_seed >= self.seed + self.landings
+                or f.calibration_seed + f.calibration_seas <= self.seed, "landing.forecast.calibration_seed",
+                f"the calibration seas {f.calibration_seed} .. {f.calibration_seed + f.calibration_seas - 1} overlap "
+                f"the landings' seas {self.seed} .. {self.seed + self.landings - 1}; calibrate on other seas")
         dh = self.hover.altitude_m - self.descent.flare_m
         require(dh > 0, "landing.descent.flare_m",
                 f"must be below landing.hover.altitude_m = {self.hover.altitude_m}; got {self.descent.flare_m}")

@@ -23,7 +23,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from scipy.signal import lfilter
 
 from pipeline.control.factory import make_controller
 from pipeline.control.landing import Landing
@@ -31,7 +30,8 @@ from pipeline.control.plant import Plant, PlatformModel
 from pipeline.control.simulate import Reference, simulate
 from pipeline.landing.chance import Limits, Prediction, predict, sample_paths, spline_matrix
 from pipeline.landing.contact import Contact, descent_height, first_contact, gear_impact, plastic_jump, top_centre
-from pipeline.landing.forecast import Forecaster
+from pipeline.landing.forecast import Forecaster, normalised_errors
+from pipeline.landing.hover import GaussMarkov, hover_error
 from pipeline.motion.params import from_params
 from pipeline.rig.kinematics import wrap_angle
 from pipeline.rig.rotation import rotation_rpy
@@ -68,7 +68,8 @@ class CameraSetup:
 class Setup:
     """Everything a worker needs (picklable): the rig, its loaded twin, the controller config, the landing config,
     the trajectory preset (plain dict), the ship model's folder and deck point (kind ship_bem), the camera, limits,
-    the spectral model (roll, pitch amplitudes (N,2) and encounter frequencies) and the forecaster kind."""
+    the spectral model (roll, pitch amplitudes (N,2) and encounter frequencies), the forecaster kind and its
+    covariance calibration (None: uncalibrated)."""
 
     rig: Any
     controller: Any
@@ -80,6 +81,7 @@ class Setup:
     spectral: tuple[np.ndarray, np.ndarray]
     forecast: str
     t_end: float
+    scale: np.ndarray | None = None     # the forecast covariance's calibration (Forecaster.path), once measured
 
     @property
     def frames(self) -> int:
@@ -129,29 +131,18 @@ class Worker:
 @dataclass
 class Deck_:
     """One sea's deck as the drone meets it: plant grid t, platform states x (N,12) (tracked, or the reference for
-    tracking = truth), top-face centre and normal, the hover error (N,3)."""
+    tracking = truth), top-face centre and normal, the hover error (N,3) and its process state (N,3,2)
+    (pipeline.landing.hover)."""
 
     t: np.ndarray
     x: np.ndarray
     centre: np.ndarray
     normal: np.ndarray
     noise: np.ndarray
+    hover: np.ndarray
     ref: Reference
     tau: np.ndarray        # tensions at the plant grid (N, m) while tracking (NaN for the reference)
     seed: int
-
-
-def hover_noise(rng: np.random.Generator, t: np.ndarray, std: float, tc: float,
-                shape: tuple[int, ...] = ()) -> np.ndarray:
-    """(N, *shape, 3) smooth position-hold error: a first-order Gauss–Markov process e₁ (σ√2, time constant τ) through a
-    first-order lag of the same τ (the drone's position loop), e₂ with std σ and a finite rate (std σ/τ):
-    e₁ ← φ e₁ + √(1−φ²) σ√2 w, e₂ ← φ e₂ + (1−φ) e₁, φ = exp(−dt/τ), both started stationary."""
-    dt = float(t[1] - t[0])
-    phi = np.exp(-dt / tc)
-    w = rng.standard_normal((len(t), *shape, 3)) * std * np.sqrt(2.0)
-    g = np.sqrt(1 - phi * phi)
-    e1 = lfilter([g], [1.0, -phi], w, axis=0, zi=(1 - g) * w[:1])[0]            # e1[0] = w[0]
-    return lfilter([1 - phi], [1.0, -phi], e1, axis=0, zi=phi * e1[:1])[0]      # e2[0] = e1[0]
 
 
 def sea_deck(w: Worker, seed: int, truth_tracking: bool = False) -> Deck_:
@@ -169,8 +160,8 @@ def sea_deck(w: Worker, seed: int, truth_tracking: bool = False) -> Deck_:
         tau = sim.tau[k]
     centre, normal = top_centre(x[:, :6], s.top)
     h = s.landing.hover
-    noise = hover_noise(np.random.default_rng([seed, 1]), ref.t, h.noise_m, h.noise_time_s)
-    return Deck_(ref.t, x, centre, normal, noise, ref, tau, seed)
+    hover = hover_error(np.random.default_rng([seed, 1]), ref.t, h.noise_m, h.noise_time_s)
+    return Deck_(ref.t, x, centre, normal, hover[..., 1], hover, ref, tau, seed)
 
 
 class Stream:
@@ -313,7 +304,7 @@ def horizon(s: Setup) -> int:
 def forecaster(s: Setup) -> Forecaster:
     f = s.landing.forecast
     return Forecaster(s.forecast, f.order, np.radians(f.measurement_std_deg) ** 2, f.ar_min_frames, s.spectral,
-                      1.0 / s.camera.rate_hz)
+                      1.0 / s.camera.rate_hz, s.scale)
 
 
 def window(s: Setup) -> int:
@@ -323,30 +314,46 @@ def window(s: Setup) -> int:
 
 class Touchdowns:
     """predictive's touchdown predictor on one sea (pipeline.landing.chance): the forecast's sample paths on a
-    FINE_STEP_S grid over the contact window, the hover error's sample paths; both seeded by the sea."""
+    FINE_STEP_S grid over the contact window; the hover error's sample paths conditioned on the drone's estimate of
+    its present error (pipeline.landing.hover: x_n = Fⁿ x₀ + the paths from zero, x₀ from the posterior); all
+    seeded by the sea."""
 
     def __init__(self, w: Worker, seed: int) -> None:
         s, L = w.s, w.s.landing
-        dsc, dt = L.descent, 1.0 / s.camera.rate_hz
+        dsc, dt, hv = L.descent, 1.0 / s.camera.rate_hz, L.hover
         self.w, self.n = w, window(s)
         self.tau = np.arange(0.0, self.n * dt + 1e-9, FINE_STEP_S)
-        self.h = descent_height(self.tau, L.hover.altitude_m, dsc.time_s, dsc.touchdown_speed_m_s, dsc.flare_m)[0]
+        self.h = descent_height(self.tau, hv.altitude_m, dsc.time_s, dsc.touchdown_speed_m_s, dsc.flare_m)[0]
         self.W = spline_matrix(self.n, dt, self.tau)
         S = L.forecast.samples
         self.z = np.random.default_rng([seed, 3]).standard_normal((2, S, self.n + 1))
-        e = hover_noise(np.random.default_rng([seed, 4]), self.tau, L.hover.noise_m, L.hover.noise_time_s, (S,))
-        self.noise = np.swapaxes(e, 0, 1)                                  # (S, N, 3)
+        gm = GaussMarkov(hv.noise_m, hv.noise_time_s, FINE_STEP_S)
+        rng = np.random.default_rng([seed, 4])
+        free = gm.paths(rng.standard_normal((len(self.tau), S, 3)), np.zeros((S, 3, 2)))[..., 1]
+        self.free = np.swapaxes(free, 0, 1)                                 # (S, N, 3): from x₀ = 0
+        self.gain = gm.power(np.arange(len(self.tau)))[:, 1]                # (N, 2): e₂,ₙ = free + Fⁿ[1] x₀
+        self.K, P = gm.posterior(hv.known_position_std_m, hv.known_velocity_std_m_s)
+        self.x0 = sample_paths(np.zeros(2), P, rng.standard_normal((S * 3, 2))).reshape(S, 3, 2)   # about μ
+        self.meas = rng.standard_normal((s.frames, 3, 2)) * [hv.known_position_std_m, hv.known_velocity_std_m_s]
+        self.gm = gm
         self.home = np.asarray(s.rig.home_rpy, float)
 
-    def __call__(self, fc: Forecaster, yaw: float) -> Prediction | None:
+    def hover(self, k: int, x_true: np.ndarray) -> np.ndarray:
+        """Hover error sample paths (S, N, 3) at frame k given the true state x_true (3, 2): the drone's estimate
+        (the error-free measurement + this frame's estimate error) conditions the start."""
+        mu = (self.gm.measure(x_true) + self.meas[k]) @ self.K.T                 # (3, 2)
+        return self.free + np.einsum("nc,sac->sna", self.gain, mu[None] + self.x0)
+
+    def __call__(self, fc: Forecaster, yaw: float, noise: np.ndarray) -> Prediction | None:
         """The touchdowns of a descent starting now, from the forecaster's joint roll and pitch forecast (the yaw
-        held at its last estimate), None while it has no model."""
+        held at its last estimate) and the hover error's sample paths ``noise`` (S, N, 3), None while the forecaster
+        has no model."""
         paths = fc.path(self.n)
         if paths is None:
             return None
         roll, pitch = (sample_paths(m, c, z) @ self.W.T for (m, c), z in zip(paths, self.z, strict=True))
         rpy = np.stack([roll, pitch, np.full_like(roll, yaw)], axis=-1) + self.home
-        return predict(self.tau, self.h, rpy, self.noise[..., :2], self.noise[..., 2], self.w.feet, self.home,
+        return predict(self.tau, self.h, rpy, noise[..., :2], noise[..., 2], self.w.feet, self.home,
                        self.w.s.limits)
 
 
@@ -393,7 +400,7 @@ def decide(w: Worker, d: Deck_, stream: Stream, policy: str,
         e = stream.rpy(k)
         fc.update(e)
         yaw = float(e[2]) if np.isfinite(e[2]) else yaw
-        pred = td(fc, yaw)
+        pred = td(fc, yaw, td.hover(k, d.hover[stream.j[k]]))
         if pred is None:
             continue
         if pred.contact.found.any():
@@ -462,3 +469,16 @@ def forecast_errors(w: Worker, seed: int) -> dict[str, np.ndarray]:
         out[kind] = err
     out["estimate"] = wrap_angle(st.est[:, :2] - st.true_rpy[:, :2])
     return out
+
+
+def calibration_errors(w: Worker, seed: int) -> np.ndarray:
+    """The forecaster's (as set up: calibrated or not) normalised path errors (forecast.normalised_errors) over the
+    contact window on sea ``seed``'s hover, fed the reference deck's true roll and pitch at the camera frames (the
+    camera estimate's measured error, 0.01°, is far below the forecast's)."""
+    s = w.s
+    ref = w.reference(seed)
+    n = window(s)
+    t = s.landing.hover.start_s + np.arange(s.frames + n) / s.camera.rate_hz
+    home = np.asarray(s.rig.home_rpy, float)
+    y = wrap_angle(np.column_stack([np.interp(t, ref.t, ref.pose[:, 3 + i]) for i in range(2)]) - home[:2])
+    return normalised_errors(forecaster(s), y, n)

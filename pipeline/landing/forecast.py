@@ -140,6 +140,30 @@ class Kalman:
         return C @ self.x, C @ self.P @ C.T + N
 
 
+def normalised_errors(fc: Forecaster, y: np.ndarray, n: int) -> np.ndarray:
+    """Feed fc the series y (K, 2) frame by frame; at each frame k with a model and n frames ahead, the path
+    forecast's errors over y_k … y_{k+n} divided by their predicted standard deviations: (frames, 2, n + 1). Frame 0
+    of a path is the filtered present (variance from the measurement noise only) and is left NaN where σ = 0."""
+    out = []
+    for k in range(len(y) - n):
+        fc.update(y[k])
+        paths = fc.path(n)
+        if paths is None:
+            continue
+        e = np.empty((2, n + 1))
+        for i, (m, c) in enumerate(paths):
+            sd = np.sqrt(np.clip(np.diag(c), 0.0, None))
+            e[i] = np.where(sd > 0, (y[k:k + n + 1, i] - m) / np.where(sd > 0, sd, 1.0), np.nan)
+        out.append(e)
+    return np.array(out).reshape(-1, 2, n + 1)
+
+
+def calibration(z: np.ndarray) -> np.ndarray:
+    """The covariance scale (2, n + 1) from normalised errors z (frames, 2, n + 1): their RMS per angle and horizon
+    (σ × scale is then the RMS error on those frames: normalised errors of RMS 1)."""
+    return np.sqrt(np.nanmean(z * z, axis=0))
+
+
 Model = tuple[tuple[np.ndarray, np.ndarray, np.ndarray], np.ndarray]
 """((A, Q, H), the stationary P) of one angle."""
 _SPECTRAL: dict[tuple, list[Model]] = {}
@@ -161,8 +185,9 @@ class Forecaster:
     std (2,))``, or None while the online AR model has too little history."""
 
     def __init__(self, kind: str, p: int, r: float, min_frames: int, spectral: tuple[np.ndarray, np.ndarray],
-                 dt: float) -> None:
+                 dt: float, scale: np.ndarray | None = None) -> None:
         self.kind, self.p, self.r, self.min_frames = kind, p, r, min_frames
+        self.scale = scale
         self.history: list[np.ndarray] = []
         self.filters: list[Kalman] | None = None
         if kind == "spectral":
@@ -195,8 +220,14 @@ class Forecaster:
                 f.update(zi)
 
     def path(self, n: int) -> list[tuple[np.ndarray, np.ndarray]] | None:
-        """Roll's and pitch's joint forecasts over the next n frames (Kalman.path), None without a model yet."""
-        return None if self.filters is None else [f.path(n) for f in self.filters]
+        """Roll's and pitch's joint forecasts over the next n frames (Kalman.path), None without a model yet; with
+        ``scale`` (2, n + 1) the covariance calibrated, D Σ D with D = diag(scale[angle]) (calibrate)."""
+        if self.filters is None:
+            return None
+        out = [f.path(n) for f in self.filters]
+        if self.scale is None:
+            return out
+        return [(m, c * np.outer(s, s)) for (m, c), s in zip(out, self.scale, strict=True)]
 
     def predict(self, h: int) -> tuple[np.ndarray, np.ndarray] | None:
         if self.filters is None:

@@ -10,7 +10,8 @@ from typing import Any
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from pipeline.landing.experiment import Outcome, Setup, Worker, forecast_errors, horizon, run_sea
+from pipeline.landing.experiment import Outcome, Setup, Worker, calibration_errors, forecast_errors, horizon, run_sea
+from pipeline.landing.forecast import calibration
 from pipeline.landing.stats import mean, p95, wilson
 from pipeline.rig.kinematics import wrap_angle
 
@@ -83,6 +84,26 @@ def compare_forecasts(setup: Setup, seeds: list[int], processes: int) -> dict[st
     a, s = out["ar"]["common_rms_deg"], out["spectral"]["common_rms_deg"]
     out["pick"] = "ar" if (a is not None and s is not None and a < s) else "spectral"
     return out
+
+
+def _calib(seed: int) -> np.ndarray:
+    assert _WORKER is not None
+    return calibration_errors(_WORKER, seed)
+
+
+def calibrate(setup: Setup, seeds: list[int], held_out: list[int], processes: int) -> tuple[Setup, dict[str, Any]]:
+    """The forecast covariance's scale per angle and horizon (forecast.calibration) measured on ``seeds`` (seas
+    outside the landings), and the normalised errors' RMS per angle before and after it on those and on the
+    ``held_out`` seas."""
+    s0 = replace(setup, scale=None)
+    z = _map(s0, _calib, seeds + held_out, processes)
+    scale = calibration(np.concatenate(z[:len(seeds)]))
+    z_after = _map(replace(s0, scale=scale), _calib, held_out, processes)
+    rms = lambda zz: np.sqrt(np.nanmean(np.concatenate(zz) ** 2, axis=(0, 2))).tolist()  # noqa: E731
+    return replace(setup, scale=scale), {
+        "seeds": seeds, "held_out_seeds": held_out, "scale_min": scale.min(axis=1).tolist(),
+        "scale_max": scale.max(axis=1).tolist(), "normalised_rms_before": rms(z[:len(seeds)]),
+        "held_out_normalised_rms_before": rms(z[len(seeds):]), "held_out_normalised_rms_after": rms(z_after)}
 
 
 def run(setup: Setup, processes: int) -> tuple[list[dict[str, Any]], dict[str, Any], dict[str, Any]]:

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 from scipy.linalg import solve_discrete_lyapunov
 
-from pipeline.landing.forecast import Forecaster, Kalman, ar_model, bands, oscillators, yule_walker
+from pipeline.landing.forecast import (Forecaster, Kalman, ar_model, bands, calibration, normalised_errors, oscillators,
+                                       yule_walker)
 
 
 def test_yule_walker_recovers_an_ar2():
@@ -66,3 +67,30 @@ def test_spectral_forecast_beats_persistence_on_its_own_sea():
     rms = np.sqrt(np.mean(np.square(err)))
     assert rms < 0.5 * np.sqrt(np.mean(np.square(pers)))
     assert rms < np.mean(sd)
+
+
+def _misspecified(a: float, q_model: float, scale: np.ndarray | None = None) -> Forecaster:
+    """Roll and pitch forecasters of an AR(1) told the innovation variance q_model (no online fit: min_frames huge)."""
+    fc = Forecaster("ar", 1, 1e-14, 10**9, (np.ones((1, 2)), np.ones(1)), 0.1, scale)
+    fc.filters = [Kalman(*ar_model(np.array([a]), q_model), 1e-14) for _ in range(2)]
+    return fc
+
+
+def test_calibration_undoes_a_wrong_covariance():
+    """An AR(1) (a = 0.9, q = 1) forecast by a Kalman filter told q = 4: every predicted variance ahead is 4× the
+    true one (exact present, path covariance ∝ q), so the normalised errors' RMS is 1/2 at horizons ≥ 1 and the
+    calibration's scale 1/2; on a held-out series the calibrated forecast's normalised errors have RMS 1 (5 %: the
+    Monte Carlo error of ~4000 correlated frames)."""
+    a, n = 0.9, 8
+
+    def series(seed: int) -> np.ndarray:
+        w = np.random.default_rng(seed).standard_normal((4000, 2))
+        y = np.zeros_like(w)
+        for k in range(1, len(w)):
+            y[k] = a * y[k - 1] + w[k]
+        return y
+
+    scale = calibration(normalised_errors(_misspecified(a, 4.0), series(1), n))
+    assert scale[:, 1:] == pytest.approx(0.5, rel=0.05)
+    z = normalised_errors(_misspecified(a, 4.0, scale), series(2), n)
+    assert np.sqrt(np.nanmean(z[:, :, 1:] ** 2, axis=(0, 2))) == pytest.approx([1.0, 1.0], rel=0.05)

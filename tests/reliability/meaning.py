@@ -224,7 +224,8 @@ LANDING = Meaning(rules={"name": "str", "mass_kg": "num >=0", "time_s": "num >=0
                          "pnp": "str choice=ippe|sqpnp|none",
                          "processes": "int >=1", "hover": "any", "hover.start_s": "num >=0",
                          "hover.max_wait_s": "num >0", "hover.altitude_m": "num >0", "hover.noise_m": "num >=0",
-                         "hover.noise_time_s": "num >0", "markers": "any", "markers.circle_diameter_m": "num >0",
+                         "hover.noise_time_s": "num >0", "hover.known_position_std_m": "num >0",
+                         "hover.known_velocity_std_m_s": "num >0", "markers": "any", "markers.circle_diameter_m": "num >0",
                          "markers.marker_diameter_m": "num >0", "descent": "any", "descent.time_s": "num >0",
                          "descent.flare_m": "num >0", "descent.touchdown_speed_m_s": "num >0", "gear": "any",
                          "gear.stiffness_n_m": "num >0", "gear.damping_n_s_m": "num >0", "full_scale": "any",
@@ -234,7 +235,8 @@ LANDING = Meaning(rules={"name": "str", "mass_kg": "num >=0", "time_s": "num >=0
                          "forecast.measurement_std_deg": "num >0", "forecast.level": "num >=0 <=1",
                          "forecast.samples": "int >=1",
                          "forecast.ar_min_frames": "int >=1", "forecast.compare_seas": "int >=1",
-                         "forecast.spectral_seed": "int >=0", "output": "any", "output.mcap_frames": "int >=0",
+                         "forecast.spectral_seed": "int >=0",
+                         "forecast.calibration_seed": "int >=0", "forecast.calibration_seas": "int >=0", "output": "any", "output.mcap_frames": "int >=0",
                          "output.mcap_rate_hz": "num >0"})
 
 # --- plant: pipeline/control/plant_config.py, conf/plant/*.yaml (compare.<name>: controller configs) ---------
