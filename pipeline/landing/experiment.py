@@ -331,7 +331,6 @@ class Touchdowns:
         rng = np.random.default_rng([seed, 4])
         free = gm.paths(rng.standard_normal((len(self.tau), S, 3)), np.zeros((S, 3, 2)))[..., 1]
         self.free = np.swapaxes(free, 0, 1)                                 # (S, N, 3): from x₀ = 0
-        self.gain = gm.power(np.arange(len(self.tau)))[:, 1]                # (N, 2): e₂,ₙ = free + Fⁿ[1] x₀
         self.K, P = gm.posterior(hv.known_position_std_m, hv.known_velocity_std_m_s)
         self.x0 = sample_paths(np.zeros(2), P, rng.standard_normal((S * 3, 2))).reshape(S, 3, 2)   # about μ
         self.meas = rng.standard_normal((s.frames, 3, 2)) * [hv.known_position_std_m, hv.known_velocity_std_m_s]
@@ -342,7 +341,7 @@ class Touchdowns:
         """Hover error sample paths (S, N, 3) at frame k given the true state x_true (3, 2): the drone's estimate
         (the error-free measurement + this frame's estimate error) conditions the start."""
         mu = (self.gm.measure(x_true) + self.meas[k]) @ self.K.T                 # (3, 2)
-        return self.free + np.einsum("nc,sac->sna", self.gain, mu[None] + self.x0)
+        return self.gm.from_start(self.free, mu[None] + self.x0)
 
     def __call__(self, fc: Forecaster, yaw: float, noise: np.ndarray) -> Prediction | None:
         """The touchdowns of a descent starting now, from the forecaster's joint roll and pitch forecast (the yaw

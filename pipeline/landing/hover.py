@@ -86,6 +86,11 @@ class GaussMarkov:
         K = S @ H.T @ np.linalg.inv(H @ S @ H.T + np.diag([s_p * s_p, s_v * s_v]))
         return K, S - K @ H @ S
 
+    def from_start(self, free: np.ndarray, x0: np.ndarray) -> np.ndarray:
+        """Position errors e₂ (S, N, A) of paths from x₀ (S, A, 2): e₂,ₙ = free + Fⁿ[1] x₀, ``free`` (S, N, A) the
+        e₂ of paths from zero driven by the same noise (the process is linear)."""
+        return free + np.swapaxes(x0 @ self.power(np.arange(free.shape[1]))[:, 1].T, 1, 2)
+
     def measure(self, x: np.ndarray) -> np.ndarray:
         """The error-free measurement (position, rate) of states x (..., 2)."""
         return np.stack([x[..., 1], (x[..., 0] - x[..., 1]) / self.tc], axis=-1)

@@ -76,3 +76,14 @@ def test_hover_error_starts_stationary():
     x = hover_error(np.random.default_rng(2), np.arange(0.0, 3.0, 0.01), SIG, TC, (20_000,))
     assert x[0, ..., 1].std() == pytest.approx(SIG, rel=0.02)
     assert x[-1, ..., 1].std() == pytest.approx(SIG, rel=0.02)
+
+
+def test_paths_from_zero_plus_the_start_are_the_paths_from_the_start():
+    """Linearity: the same noise from zero plus Fⁿ[1] x₀ (from_start) equals the recursion started at x₀."""
+    gm = GaussMarkov(SIG, TC, 0.01)
+    rng = np.random.default_rng(7)
+    w = rng.standard_normal((150, 5, 3))
+    x0 = 0.003 * rng.standard_normal((5, 3, 2))
+    free = np.swapaxes(gm.paths(w, np.zeros((5, 3, 2)))[..., 1], 0, 1)
+    direct = np.swapaxes(gm.paths(w, x0)[..., 1], 0, 1)
+    assert gm.from_start(free, x0) == pytest.approx(direct, abs=1e-15)
