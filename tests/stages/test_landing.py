@@ -35,6 +35,10 @@ def test_metrics_contract(landing_run):
     assert m["limits"]["vz_m_s"] == pytest.approx(0.02) and m["limits"]["lateral_m"] == pytest.approx(0.01)
     assert m["payload"] == "rigid" and m["plant"] == "ideal"
     assert m["forecast"]["used"] == "spectral"
+    cal = m["forecast"]["calibration"]           # seas 2000-2007 scale the covariance; held out: the compare sea
+    assert cal["seeds"] == list(range(2000, 2008)) and cal["held_out_seeds"] == [0]
+    assert all(0.0 < v < 10.0 for k in ("held_out_normalised_rms_before", "held_out_normalised_rms_after")
+               for v in cal[k])
     est = m["estimation"]                       # the Chapter 5 estimator and SQPnP on the same rendered frames
     assert est["common_frames"] > 0 and est["common_frames"] <= est["frames"]
     for name in ("paper", "sqpnp"):
@@ -78,6 +82,7 @@ def test_mcap_scene_and_frames(landing_run):
     ("landing.hover.altitude_m=0.05", "landing.hover.altitude_m"),
     ("landing.hover.max_wait_s=60", "landing.descent.time_s"),
     ("landing.plant=twin", "landing.plant"),
+    ("landing.forecast.calibration_seed=1", "landing.forecast.calibration_seed"),
 ])
 def test_bad_input_is_one_line_naming_the_key(override, key, tmp_path):
     line = cli_error(*TINY, override, cache_dir=tmp_path / "cache")
