@@ -1,14 +1,14 @@
 """The touchdown predicted from a forecast of the deck, and the chance-constrained descent decision.
 
 For a descent starting now, the deck's roll and pitch over the contact window are jointly Gaussian at the camera
-frames (pipeline.landing.forecast.Kalman.path: the mean and covariance of y_k … y_{k+n}). S sample paths
-y = m + L z (L Lᵀ = Σ; z standard normal, drawn once per sea: the same numbers at every frame) are put on a fine
-grid by the cubic spline through the frames (a fixed linear map W, y_fine = W y); the drone's hover error is
-sampled from its Gauss–Markov process conditioned on the drone's estimate of it now (pipeline.landing.hover). Each
-sample's first contact (pipeline.landing.contact.contacts) gives the touchdown time, the touching foot, its relative sink speed and the
-lateral offset; the deck's roll and pitch are read at that instant. The predicted probability that all limits hold
-is the fraction of samples within them; a policy descends at the first frame where it reaches the configured level
-(a chance constraint). The oracle applies the same rule to one sample: the true future.
+frames (pipeline.landing.forecast.Kalman.path: the mean and covariance of y_k … y_{k+n}). S sample paths y = m + L z
+(L Lᵀ = Σ; z standard normal, drawn once per sea: the same numbers at every frame) are put on a fine grid by the
+cubic spline through the frames (a fixed linear map W, y_fine = W y); the drone's hover error is sampled from its
+Gauss–Markov process conditioned on the drone's estimate of it now (pipeline.landing.hover). Each sample's first
+contact (pipeline.landing.contact.contacts) gives the touchdown time, the touching foot, its relative sink speed and
+the lateral offset; the deck's roll and pitch are read at that instant. The predicted probability that all limits
+hold is the fraction of samples within them; a policy descends at the first frame where it reaches the configured
+level (a chance constraint). The oracle applies the same rule to one sample: the true future.
 """
 from __future__ import annotations
 
