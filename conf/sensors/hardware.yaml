@@ -81,6 +81,10 @@ fusion:
                          #   per-cable filters over-confident (NIS/dof 1.4–1.7, 88–89 % within the 95 % bounds)
   offset_walk_n_per_sqrt_s: 0.2  # random walk of the encoder-tension bias
   encoder_model_std_n: 0.01      # unmodelled encoder-tension error added to the quantisation noise
+  dynamic_tension_std_n: 0.25   # per-cable filter: σ_d of the share of the true tension the encoder's quasi-static
+                                 #   FK misses, a first-order Gauss–Markov state (kalman.py); measured on the twin
+                                 #   (tuning seeds 10/11): 0.16–0.33 N, README "Kalman consistency"
+  dynamic_tension_time_s: 0.1    # its correlation time T_d (measured: 0.1–0.3 s)
   complementary_hz: 0.3  # crossover of the complementary filter
 
 dropouts:                # radio faults on the load-cell packets; the filters coast, the gaps are counted

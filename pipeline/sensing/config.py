@@ -82,6 +82,8 @@ class Fusion:
     process_voltage_v: float = MISSING
     offset_walk_n_per_sqrt_s: float = MISSING
     encoder_model_std_n: float = MISSING
+    dynamic_tension_std_n: float = MISSING
+    dynamic_tension_time_s: float = MISSING
     complementary_hz: float = MISSING
 
 
@@ -224,7 +226,8 @@ def check(cfg: dict[str, Any]) -> None:
     positive(cfg, GROUP, "update_hz", "loop_hz", "sim_dt_s", "motion_scale.translation", "motion_scale.rotation",
              "loadcell.rate_hz", "loadcell.lowpass_hz",
              "fusion.process_voltage_v", "cable.friction_speed_m_per_s", "fusion.offset_walk_n_per_sqrt_s",
-             "fusion.encoder_model_std_n", "fusion.complementary_hz", "pid.tau_c_factor",
+             "fusion.encoder_model_std_n", "fusion.dynamic_tension_std_n", "fusion.dynamic_tension_time_s",
+             "fusion.complementary_hz", "pid.tau_c_factor",
              "pid.derivative_filter_s", "pid.limit_v",
              *(f"motor.{k}" for k in ("stall_torque_nm", "no_load_speed_rpm", "stall_current_a", "supply_voltage_v",
                                       "gear_ratio", "encoder_cpr", "rotor_inertia_kgm2", "roller_radius_m")))

@@ -3,14 +3,18 @@
 The encoders give the unstretched lengths L_u (m,). The rig's forward kinematics finds the pose q₀ whose
 eq. (1.1) lengths best match them; with m > 6 cables and 6 DOF that fit leaves the stretches L(q₀) − L_u only
 in the 2-D complement of the range of ∂L/∂q — it cannot see the part of the tension that carries the load.
-The platform actually sits where the elastic tensions τ = K (L(q) − L_u), K = diag(k), balance the wrench
+The platform actually sits where the elastic tensions τ = K max(0, L(q) − L_u), K = diag(k), balance the wrench
 w = M q̈ + C q̇ + G the cables must supply (eq. (1.4)–(1.6), corrected):
 
-    F(q) = J(q) K (L(q) − L_u) − w = 0,      ∂L/∂q = −Jᵀ blkdiag(I, E(η)),
+    F(q) = J(q) K max(0, L(q) − L_u) − w = 0,      ∂L/∂q = −Jᵀ blkdiag(I, E(η)),
+
+a slack cable carrying nothing, as in the twin's cables (cable.py). With the taut law K (L − L_u) instead, a cable
+going slack (the default twin's cable 2 at t ≈ 2.1–2.35 s) read as pushing −2.3 N and moved every other cable's
+encoder tension by up to 2.7 N (measured, README "Kalman consistency").
 
 solved by Newton from q₀ with the exact Jacobian (CasADi): the geometric-stiffness part τ ∂J/∂q matters —
 for yaw the elastic stiffness is only a few times larger. The encoder-derived tension is then
-τ_e = K (L(q̂) − L_u) — the IK length of the estimated pose against the encoder length, times the
+τ_e = K max(0, L(q̂) − L_u) — the IK length of the estimated pose against the encoder length, times the
 stiffness (seed §4.3, §8.1).
 """
 from __future__ import annotations
@@ -57,8 +61,8 @@ class ElasticFk:
     structure matrix: a length perturbation n changes the tensions by K Π n once the platform has settled, and
     diag(K Π) is each cable's stiffness with the platform free to yield (0.085 ms a call against ~0.65 ms for the
     numpy products it replaced; the same Π to 5e-14).
-    ``equilibrium(L_u, k, w, p, rpy)``: NEWTON_STEPS Newton steps q ← q − (∂F/∂q)⁻¹ F on F = J K (L(q) − L_u) − w
-    from (p, rpy), and τ = K (L(q) − L_u) at the result."""
+    ``equilibrium(L_u, k, w, p, rpy)``: NEWTON_STEPS Newton steps q ← q − (∂F/∂q)⁻¹ F on F = J K max(0, L(q) − L_u) − w
+    from (p, rpy), and τ = K max(0, L(q) − L_u) at the result."""
 
     def __init__(self, rig: Rig) -> None:
         self.rig = rig
@@ -71,7 +75,7 @@ class ElasticFk:
         JK = J @ ca.diag(k)
         A = ca.jacobian(L, q)
         self._projector = ca.Function("elastic_projector", [q, k], [ca.DM.eye(m) - A @ ca.solve(JK @ A, JK)])
-        tau = k * (L - lu)
+        tau = k * ca.fmax(L - lu, 0)
         F = J @ tau - w
         step = ca.Function("newton_step", [q, lu, k, w], [q - ca.solve(ca.jacobian(F, q), F), tau])
         x = q

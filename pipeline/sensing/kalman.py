@@ -1,24 +1,33 @@
-"""Kalman fusion of load-cell and encoder-derived tension (seed §4.3, §8.1), with filterpy.
+"""Kalman fusion of load-cell and encoder-derived tension (seed §4.3, §8.1).
 
-State per cable x = [τ, τ̇, b]: the tension, its rate and the bias b of the encoder-derived tension
-(homing error of the cable length times the stiffness, plus the stiffness error). Constant-rate model
+Per cable (``PerCableKalman``) the true tension is split into the part the encoder sees and a coloured part it
+misses, τ = τ_s + d. The encoder tension is the elastic FK's quasi-static balance of the reference wrench
+(fk_estimate.py): on the twin its error e = τ_e − τ is not white (measured, README "Kalman consistency"): std
+0.13–0.83 N, autocorrelation 0.93–0.98 over one 10 ms tick and ≈ 0.63 over ten, and its increments are
+anti-correlated with those of τ — the platform's dynamic share of the tension, which a static balance cannot hold.
+State x = [τ_s, τ̇_s, b, d, τ_{k−1}, …, τ_{k−L}] (L = the radio latency in ticks):
 
-    τ_{k+1} = τ_k + Δt τ̇_k,   τ̇_{k+1} = τ̇_k + w_a,   b_{k+1} = b_k + w_b,
+    τ_s,k+1 = τ_s,k + Δt τ̇_s,k,   τ̇_s,k+1 = τ̇_s,k + w_a     (constant rate, white acceleration σ_a)
+    b_k+1 = b_k + w_b                                         (encoder bias random walk, σ_b √Δt)
+    d_k+1 = φ d_k + w_d,  φ = exp(−Δt/T_d),  Var w_d = σ_d² (1 − φ²)   (shaping filter: first-order Gauss–Markov
+                                                              process of variance σ_d², autocorrelation φ^j)
+    τ_{k−1} ← τ_s,k + d_k, τ_{k−j−1} ← τ_{k−j}               (delayed-state shift register, no noise)
 
-w_a white with the tension acceleration the motor model can produce for a typical command change
-(σ_a = k r T_s ΔV / (J V_s), :func:`motor_accel_std`), w_b a random walk. Measurements:
+σ_a = k r T_s ΔV / (J V_s) (:func:`motor_accel_std`). Measurements:
 
-    encoder  z_e = τ + b + v_e                  (every tick),
-    load cell z_l = τ(t − d) + v_l ≈ τ − d τ̇ + v_l   (on arrival, d the radio latency).
+    encoder  z_e,k = τ_s,k + b_k + v_e                        (every tick),
+    load cell z_l,k = τ_{k−L} + v_l                            (on arrival: the sample taken L ticks earlier, an
+                                                              exact delayed-measurement update, no τ̇ extrapolation),
 
-Gaps: a NaN or missing measurement is simply not used; the filter coasts on prediction and the step's
-NIS has fewer degrees of freedom (zero when both are missing). The NIS of a step is the sum of the
-sequential scalar updates' NIS, equal to the joint NIS for independent measurement noise.
+and the estimate τ̂ = τ̂_s + d̂ with variance hᵀ P h, h = [1, 0, 0, 1, 0…]. Gaps: a NaN or missing measurement is
+simply not used; the filter coasts on prediction and the step's NIS has fewer degrees of freedom (zero when both are
+missing). The NIS of a step is the sum of the sequential scalar updates' NIS, equal to the joint NIS for independent
+measurement noise.
 
-``PerCableKalman`` runs one 3-state filter per cable (as arrays over the cables: the eight filterpy filters it
-replaced took 0.9 s of an 11 s twin run); ``JointKalman`` one
-3m-state filter whose encoder measurement noise is the full m×m covariance of the encoder-derived
-tensions (the elastic-equilibrium solve correlates them, :func:`encoder_tension_covariance`).
+``PerCableKalman`` runs these filters as arrays over the cables (the eight filterpy filters it replaced took 0.9 s of
+an 11 s twin run); ``JointKalman`` one 3m-state filter x = [τ, τ̇, δ] with the constant-rate model, the encoder as
+τ + G δ + v_e with the full m×m covariance of the encoder-derived tensions (the elastic-equilibrium solve correlates
+them, :func:`encoder_tension_covariance`) and the load cell as τ(t − d) ≈ τ − d τ̇ + v_l.
 """
 from __future__ import annotations
 
@@ -42,6 +51,8 @@ class KalmanParams:
     encoder_std: np.ndarray      # σ_e, N
     loadcell_std: np.ndarray     # σ_l, N
     latency_s: float
+    dynamic_std: float           # σ_d, N: the Gauss–Markov tension share the encoder misses (per-cable filter)
+    dynamic_time_s: float        # T_d, s: its correlation time
     initial_std: tuple[float, float, float] = (1.0, 1.0, 1.0)   # τ (N), τ̇ (N/s), b (N)
 
     def __post_init__(self) -> None:
@@ -55,6 +66,14 @@ class KalmanParams:
         if not (self.offset_walk > 0 and self.latency_s >= 0):
             raise ValueError(f"KalmanParams: offset_walk must be > 0 and latency_s >= 0, got "
                              f"{self.offset_walk}, {self.latency_s}")
+        if not (self.dynamic_std > 0 and self.dynamic_time_s > 0):
+            raise ValueError(f"KalmanParams: dynamic_std and dynamic_time_s must be > 0, got "
+                             f"{self.dynamic_std}, {self.dynamic_time_s}")
+
+    @property
+    def latency_ticks(self) -> int:
+        """The radio latency in whole filter ticks, round(latency_s / dt)."""
+        return int(round(self.latency_s / self.dt))
 
 
 def motor_accel_std(motor: GearMotor, k: np.ndarray, volts: float) -> np.ndarray:
@@ -80,15 +99,26 @@ def nis_bounds(dof: np.ndarray, level: float = 0.95) -> tuple[np.ndarray, np.nda
     return np.where(dof > 0, lo, np.nan), np.where(dof > 0, hi, np.nan)
 
 
-def _transition(dt: float) -> np.ndarray:
-    return np.array([[1.0, dt, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
+def gauss_markov(dt: float, std: float, time_s: float) -> tuple[float, float]:
+    """(φ, q) of the first-order Gauss–Markov process sampled every ``dt``: d_k+1 = φ d_k + w, φ = exp(−dt/T),
+    Var w = q = σ² (1 − φ²), so its stationary variance is σ² and its autocorrelation at lag j is φ^j."""
+    phi = float(np.exp(-dt / time_s))
+    return phi, std**2 * (1.0 - phi**2)
 
 
-def _process_noise(dt: float, accel_std: float, offset_walk: float) -> np.ndarray:
-    Q = np.zeros((3, 3))
+def _per_cable_model(p: KalmanParams, accel_std: float) -> tuple[np.ndarray, np.ndarray]:
+    """F and Q of :class:`PerCableKalman`'s state [τ_s, τ̇_s, b, d, τ_{k−1} … τ_{k−L}] (module docstring)."""
+    n, dt = 4 + p.latency_ticks, p.dt
+    phi, q_d = gauss_markov(dt, p.dynamic_std, p.dynamic_time_s)
+    F = np.zeros((n, n))
+    F[:4, :4] = np.array([[1.0, dt, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, phi]])
+    if n > 4:
+        F[4, [0, 3]] = 1.0                       # τ_{k−1} ← τ_s + d
+        F[5:, 4:-1] = np.eye(n - 5)              # shift
+    Q = np.zeros((n, n))
     Q[:2, :2] = Q_discrete_white_noise(2, dt, accel_std**2)
-    Q[2, 2] = offset_walk**2 * dt
-    return Q
+    Q[2, 2], Q[3, 3] = p.offset_walk**2 * dt, q_d
+    return F, Q
 
 
 def joseph_update(x: np.ndarray, P: np.ndarray, y: np.ndarray, H: np.ndarray, R: np.ndarray,
@@ -101,65 +131,81 @@ def joseph_update(x: np.ndarray, P: np.ndarray, y: np.ndarray, H: np.ndarray, R:
 
 
 class PerCableKalman:
-    """One independent filter per cable over [τ, τ̇, b] (see module docstring), the m filters as arrays:
-    x (m, 3), P (m, 3, 3); the same predict and Joseph-form update as filterpy's KalmanFilter, per cable."""
+    """One independent filter per cable over [τ_s, τ̇_s, b, d, τ_{k−1} … τ_{k−L}] (see module docstring), the m
+    filters as arrays: x (m, n), P (m, n, n), n = 4 + L; the predict and Joseph-form update of filterpy's
+    KalmanFilter, per cable."""
 
     def __init__(self, params: KalmanParams, tau0: np.ndarray, offset0: np.ndarray | None = None) -> None:
         self.params = params
-        self.h_enc = np.array([1.0, 0.0, 1.0])
-        self.h_lc = np.array([1.0, -params.latency_s, 0.0])
-        m = len(tau0)
+        m, L = len(tau0), params.latency_ticks
+        n = 4 + L
+        self.h_tau = np.r_[1.0, 0.0, 0.0, 1.0, np.zeros(L)]
+        self.h_enc = np.r_[1.0, 0.0, 1.0, 0.0, np.zeros(L)]
+        self.h_lc = np.r_[np.zeros(n - 1), 1.0] if L else self.h_tau
         offset0 = np.zeros(m) if offset0 is None else np.asarray(offset0, dtype=float)
-        self.x = np.column_stack([np.asarray(tau0, dtype=float), np.zeros(m), offset0])
-        self.P = np.tile(np.diag(np.square(params.initial_std)), (m, 1, 1))
-        self.F = _transition(params.dt)
-        self.Q = np.stack([_process_noise(params.dt, float(a), params.offset_walk) for a in params.accel_std])
+        tau0 = np.asarray(tau0, dtype=float)
+        self.x = np.column_stack([tau0, np.zeros(m), offset0, np.zeros(m), np.tile(tau0[:, None], (1, L))])
+        s_tau, s_rate, s_b = params.initial_std
+        M = np.vstack([np.eye(4), np.tile(self.h_tau[:4], (L, 1))])        # the past samples as the present τ
+        self.P = np.tile(M @ np.diag([s_tau**2, s_rate**2, s_b**2, params.dynamic_std**2]) @ M.T, (m, 1, 1))
+        model = [_per_cable_model(params, float(a)) for a in params.accel_std]
+        self.F = model[0][0]
+        self.Q = np.stack([q for _, q in model])
         self.innovation = np.full(m, np.nan)     # the last step's normalised load-cell innovation y/√S (NaN: none)
 
     @classmethod
     def concat(cls, filters: list[PerCableKalman]) -> PerCableKalman:
         """One filter over the channels of ``filters`` (e.g. the cables of several twin runs), in their order: the
-        same arithmetic per channel. They must share dt and the latency."""
+        same arithmetic per channel. They must share dt, the latency and the Gauss–Markov share's model."""
         first = filters[0].params
-        if any(f.params.dt != first.dt or f.params.latency_s != first.latency_s for f in filters):
-            raise ValueError("PerCableKalman.concat: every filter needs the same dt and latency_s")
+        if any((f.params.dt, f.params.latency_s, f.params.dynamic_std, f.params.dynamic_time_s)
+               != (first.dt, first.latency_s, first.dynamic_std, first.dynamic_time_s) for f in filters):
+            raise ValueError("PerCableKalman.concat: every filter needs the same dt, latency_s, dynamic_std and "
+                             "dynamic_time_s")
         out = cls.__new__(cls)
         out.params = replace(first, accel_std=np.concatenate([f.params.accel_std for f in filters]),
                              encoder_std=np.concatenate([f.params.encoder_std for f in filters]),
                              loadcell_std=np.concatenate([f.params.loadcell_std for f in filters]))
-        out.h_enc, out.h_lc, out.F = filters[0].h_enc, filters[0].h_lc, filters[0].F
+        out.h_tau, out.h_enc, out.h_lc, out.F = filters[0].h_tau, filters[0].h_enc, filters[0].h_lc, filters[0].F
         for name in ("x", "P", "Q", "innovation"):
             setattr(out, name, np.concatenate([getattr(f, name) for f in filters]))
         return out
 
     @property
     def tension(self) -> np.ndarray:
-        return self.x[:, 0].copy()
+        """τ̂ = τ̂_s + d̂ (m,)."""
+        return self.x @ self.h_tau
 
     @property
     def offset(self) -> np.ndarray:
         return self.x[:, 2].copy()
 
     @property
+    def tension_var(self) -> np.ndarray:
+        """Var τ̂ = hᵀ P h, h = [1, 0, 0, 1, 0…] (m,)."""
+        return np.einsum("i,cij,j->c", self.h_tau, self.P, self.h_tau)
+
+    @property
     def tension_std(self) -> np.ndarray:
-        return np.sqrt(self.P[:, 0, 0])
+        return np.sqrt(self.tension_var)
 
     def _update(self, z: np.ndarray, h: np.ndarray, std: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Scalar update of every cable with a finite z; returns (NIS (m,), used (m,), y/√S (m,), NaN where unused)."""
         ok = np.isfinite(z)
         R = np.square(np.asarray(std, dtype=float))
         y = np.where(ok, z - self.x @ h, 0.0)
-        PH = self.P @ h                                            # (m, 3)
+        PH = self.P @ h                                            # (m, n)
         S = PH @ h + R
         K = PH / S[:, None]
-        I_KH = np.eye(3)[None] - K[:, :, None] * h[None, None, :]
+        I_KH = np.eye(len(h))[None] - K[:, :, None] * h[None, None, :]
         P = I_KH @ self.P @ np.transpose(I_KH, (0, 2, 1)) + R[:, None, None] * K[:, :, None] * K[:, None, :]
         self.x = np.where(ok[:, None], self.x + K * y[:, None], self.x)
         self.P = np.where(ok[:, None, None], P, self.P)
         return np.where(ok, y * y / S, 0.0), ok, np.where(ok, y / np.sqrt(S), np.nan)
 
     def step(self, z_enc: np.ndarray | None, z_lc: np.ndarray | None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Predict one tick, then fold in the finite measurements; returns (τ̂ (m,), NIS (m,), dof (m,))."""
+        """Predict one tick, then fold in the finite measurements (``z_lc``: the load-cell packet arriving this tick,
+        sampled L ticks ago); returns (τ̂ (m,), NIS (m,), dof (m,))."""
         m = len(self.x)
         p = self.params
         self.x = self.x @ self.F.T

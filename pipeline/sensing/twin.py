@@ -95,6 +95,8 @@ class FusionTuning:
     process_voltage_v: float            # command change the motor model turns into σ_a (kalman.motor_accel_std)
     offset_walk_n_per_sqrt_s: float     # N/√s
     encoder_model_std_n: float          # N, unmodelled encoder-tension error added to the quantisation
+    dynamic_tension_std_n: float        # N, σ_d of the Gauss–Markov tension share the encoder misses (kalman.py)
+    dynamic_tension_time_s: float       # s, its correlation time T_d
     complementary_hz: float             # crossover of the complementary filter
 
 
@@ -355,7 +357,8 @@ def simulate_twins(rig: Rig, model: PlatformModel, desired: Sequence[DesiredTens
         enc_std = np.sqrt(np.diag(enc_cov))
         kp = KalmanParams(dt=tick, accel_std=motor_accel_std(motors[r], kk, p.fusion.process_voltage_v),
                           offset_walk=p.fusion.offset_walk_n_per_sqrt_s, encoder_std=enc_std, loadcell_std=lc_std,
-                          latency_s=lat * tick,
+                          latency_s=lat * tick, dynamic_std=p.fusion.dynamic_tension_std_n,
+                          dynamic_time_s=p.fusion.dynamic_tension_time_s,
                           initial_std=(float(np.max(lc_std)), 1.0, float(np.max(np.hypot(lc_std, enc_std)))))
         kps.append(kp)
         # The Kalman filters measure z_enc = τ + b, so their bias starts at b = z_enc − z_lc = −offset0.
@@ -453,7 +456,7 @@ def simulate_twins(rig: Rig, model: PlatformModel, desired: Sequence[DesiredTens
             tau_kj, nis_j[E, k], dof_j[E, k] = kf_joint.step(z_enc[E], z_lc[E] if arrived[E].any() else None, G)
             rec["kalman_per_cable"][E, k], rec["kalman_joint"][E, k] = tau_kc.reshape(-1, c), tau_kj
             rec["nis"][E, k], rec_dof[E, k] = nis.reshape(-1, c), dof.reshape(-1, c)
-            P_cable = kf_cable.P[:, 0, 0].reshape(-1, c)
+            P_cable = kf_cable.tension_var.reshape(-1, c)
             cov["kalman_per_cable"][E, k] = P_cable[:, :, None] * np.eye(c)
             cov["kalman_joint"][E, k] = kf_joint.tension_cov
             innov["kalman_per_cable"][E, k] = kf_cable.innovation.reshape(-1, c)

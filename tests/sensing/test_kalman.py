@@ -1,23 +1,33 @@
-"""The Kalman filters on data drawn from their own model: consistent NIS, better than either sensor, coasting."""
+"""The Kalman filters on data drawn from their own model: consistent NIS, better than either sensor, coasting; the
+per-cable filter's Gauss–Markov shaping state against the Ornstein–Uhlenbeck closed form and its delayed load-cell
+update against a filter that gets the same sample without latency."""
 import numpy as np
 import pytest
 
 from pipeline.sensing.evaluate import averaged_nis, rmse
-from pipeline.sensing.kalman import JointKalman, KalmanParams, PerCableKalman, nis_bounds
+from pipeline.sensing.kalman import JointKalman, KalmanParams, PerCableKalman, gauss_markov, nis_bounds
 
 DT, LAT, N = 0.01, 0.03, 3000
 ACC, WALK, ENC, LC = 20.0, 0.05, 0.03, 0.15
+DYN, DYN_T = 0.1, 0.1          # σ_d (N) and T_d (s) of the Gauss–Markov tension share the encoder misses
 
 
-def scenario(seed=0, gap=None):
-    """τ̈ piecewise-constant white (σ ACC, filterpy's discrete model), encoder = τ + b + noise every tick,
-    load cell = τ(t − LAT) + noise every 10 ticks."""
+def scenario(seed=0, gap=None, dyn=DYN):
+    """τ = τ_s + d: τ̈_s piecewise-constant white (σ ACC, filterpy's discrete model), d a first-order Gauss–Markov
+    process (σ ``dyn``, T DYN_T, drawn with the exact Ornstein–Uhlenbeck transition); encoder = τ_s + b + noise every
+    tick, load cell = τ(t − LAT) + noise every 10 ticks."""
     rng = np.random.default_rng(seed)
     acc = ACC * rng.standard_normal((N, 8))
     rate = np.cumsum(acc * DT, axis=0)
-    tau = 15 + np.cumsum(rate * DT - 0.5 * acc * DT**2, axis=0)
+    tau_s = 15 + np.cumsum(rate * DT - 0.5 * acc * DT**2, axis=0)
+    a = np.exp(-DT / DYN_T)
+    d = np.empty((N, 8))
+    d[0] = dyn * rng.standard_normal(8)
+    for k in range(1, N):
+        d[k] = a * d[k - 1] + dyn * np.sqrt(1 - a * a) * rng.standard_normal(8)
+    tau = tau_s + d
     bias = 1.0 + np.cumsum(WALK * np.sqrt(DT) * rng.standard_normal((N, 8)), axis=0)
-    enc = tau + bias + ENC * rng.standard_normal((N, 8))
+    enc = tau_s + bias + ENC * rng.standard_normal((N, 8))
     lag = int(round(LAT / DT))
     lc = np.full((N, 8), np.nan)
     for k in range(lag, N, 10):
@@ -27,9 +37,10 @@ def scenario(seed=0, gap=None):
     return tau, enc, lc
 
 
-def params():
+def params(latency=LAT, dyn=DYN):
     return KalmanParams(dt=DT, accel_std=np.full(8, ACC), offset_walk=WALK, encoder_std=np.full(8, ENC),
-                        loadcell_std=np.full(8, LC), latency_s=LAT, initial_std=(0.5, 5.0, 1.5))
+                        loadcell_std=np.full(8, LC), latency_s=latency, dynamic_std=dyn, dynamic_time_s=DYN_T,
+                        initial_std=(0.5, 5.0, 1.5))
 
 
 def run(f, enc, lc):
@@ -54,8 +65,10 @@ def test_per_cable_filter_is_consistent_and_beats_both_sensors():
 
 
 def test_joint_filter_with_identity_bias_map_matches_per_cable():
-    tau, enc, lc = scenario(seed=1)
-    p = params()
+    """Without a dynamic share (d ≡ 0 in the data, σ_d → 0 in the per-cable filter) the two filters model the same
+    thing; they differ only in the load cell's latency (the joint filter's τ − d τ̇ against the exact delay)."""
+    tau, enc, lc = scenario(seed=1, dyn=0.0)
+    p = params(dyn=1e-6)
     joint = JointKalman(p, lc[3], np.diag(np.full(8, ENC**2)), np.eye(8), np.zeros(8), length_std=1.5,
                         length_walk=WALK)
     per = PerCableKalman(p, lc[3], np.zeros(8))
@@ -77,6 +90,54 @@ def test_filter_coasts_through_a_load_cell_outage_and_counts_it():
     assert rmse(est[1600:], tau[1600:]) < 0.2     # recovers after the gap
 
 
+def test_gauss_markov_state_is_the_ornstein_uhlenbeck_process():
+    """The shaping state d: its transition over one tick is the closed form of ḋ = −d/T + w with stationary variance
+    σ² (E[d_k+1 | d_k] = e^(−Δt/T) d_k, Var = σ² (1 − e^(−2Δt/T))); a long path drawn from the filter's own F and Q
+    has variance σ² and autocorrelation e^(−jΔt/T) within their sampling error; its variance propagated from 0
+    converges to σ²."""
+    f = PerCableKalman(params(), np.full(8, 15.0))
+    assert f.F[3, 3] == pytest.approx(np.exp(-DT / DYN_T), rel=1e-12)
+    assert f.Q[0, 3, 3] == pytest.approx(DYN**2 * (1 - np.exp(-2 * DT / DYN_T)), rel=1e-12)
+    assert gauss_markov(DT, DYN, DYN_T) == pytest.approx((f.F[3, 3], f.Q[0, 3, 3]), rel=1e-12)
+    var = 0.0
+    for _ in range(2000):
+        var = f.F[3, 3] ** 2 * var + f.Q[0, 3, 3]
+    assert var == pytest.approx(DYN**2, rel=1e-6)
+    rng = np.random.default_rng(7)
+    n = 400_000
+    w = np.sqrt(f.Q[0, 3, 3]) * rng.standard_normal(n)
+    d = np.empty(n)
+    d[0] = DYN * rng.standard_normal()
+    for k in range(1, n):
+        d[k] = f.F[3, 3] * d[k - 1] + w[k]
+    # an AR(1) of coefficient a over n samples: sample-variance error ≈ σ² √(2 (1 + a²) / (n (1 − a²))), about 0.02 σ²
+    assert np.var(d) == pytest.approx(DYN**2, rel=0.06)
+    dc = d - d.mean()
+    for lag in (1, 5, 10, 30):
+        rho = dc[:-lag] @ dc[lag:] / (dc @ dc)
+        assert rho == pytest.approx(np.exp(-lag * DT / DYN_T), abs=0.03)
+
+
+def test_delayed_load_cell_update_equals_the_update_without_latency():
+    """The load-cell sample arriving L ticks late, folded in through the delayed-state shift register, gives once it
+    has arrived the same estimate and variance as a filter that got the same sample at its sampling tick (linear
+    Gaussian: the posterior depends on the measurements, not on their order)."""
+    _, enc, lc = scenario(seed=3)
+    lag = int(round(LAT / DT))
+    late = PerCableKalman(params(), np.full(8, 15.0), np.ones(8))
+    prompt = PerCableKalman(params(latency=0.0), np.full(8, 15.0), np.ones(8))
+    worst = 0.0
+    for k in range(600):
+        z_late = lc[k] if np.isfinite(lc[k]).all() else None
+        z_now = lc[k + lag] if k + lag < N and np.isfinite(lc[k + lag]).all() else None
+        t_late, _, _ = late.step(enc[k], z_late)
+        t_now, _, _ = prompt.step(enc[k], z_now)
+        if k >= lag and (k - lag) % 10 < 10 - lag:            # both have seen the same samples
+            worst = max(worst, float(np.max(np.abs(t_late - t_now))),
+                        float(np.max(np.abs(late.tension_var - prompt.tension_var))))
+    assert worst < 1e-9
+
+
 def test_nis_bounds():
     lo, hi = nis_bounds(np.array([0, 1, 2]))
     assert np.isnan(lo[0]) and lo[1] == pytest.approx(0.000982, rel=1e-3) and hi[2] == pytest.approx(7.378, rel=1e-3)
@@ -85,7 +146,10 @@ def test_nis_bounds():
 def test_bad_parameters_refused():
     with pytest.raises(ValueError, match="encoder_std"):
         KalmanParams(dt=DT, accel_std=np.full(8, ACC), offset_walk=WALK, encoder_std=np.zeros(8),
-                     loadcell_std=np.full(8, LC), latency_s=LAT)
+                     loadcell_std=np.full(8, LC), latency_s=LAT, dynamic_std=DYN, dynamic_time_s=DYN_T)
     with pytest.raises(ValueError, match="dt"):
         KalmanParams(dt=0.0, accel_std=np.full(8, ACC), offset_walk=WALK, encoder_std=np.full(8, ENC),
-                     loadcell_std=np.full(8, LC), latency_s=LAT)
+                     loadcell_std=np.full(8, LC), latency_s=LAT, dynamic_std=DYN, dynamic_time_s=DYN_T)
+    with pytest.raises(ValueError, match="dynamic_std"):
+        KalmanParams(dt=DT, accel_std=np.full(8, ACC), offset_walk=WALK, encoder_std=np.full(8, ENC),
+                     loadcell_std=np.full(8, LC), latency_s=LAT, dynamic_std=0.0, dynamic_time_s=DYN_T)
