@@ -85,6 +85,8 @@ fusion:
                                  #   FK misses, a first-order Gauss–Markov state (kalman.py); measured on the twin
                                  #   (tuning seeds 10/11): 0.16–0.33 N, README "Kalman consistency"
   dynamic_tension_time_s: 0.1    # its correlation time T_d (measured: 0.1–0.3 s)
+  command_accel_share: 1.0       # per-cable filter: β, the share of the motor acceleration of the commands the rig
+                                 #   sent (kalman.command_accel) added to σ_a each tick; 0 = σ_a alone
   complementary_hz: 0.3  # crossover of the complementary filter
 
 dropouts:                # radio faults on the load-cell packets; the filters coast, the gaps are counted

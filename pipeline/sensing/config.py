@@ -84,6 +84,7 @@ class Fusion:
     encoder_model_std_n: float = MISSING
     dynamic_tension_std_n: float = MISSING
     dynamic_tension_time_s: float = MISSING
+    command_accel_share: float = MISSING
     complementary_hz: float = MISSING
 
 
@@ -231,7 +232,8 @@ def check(cfg: dict[str, Any]) -> None:
              "pid.derivative_filter_s", "pid.limit_v",
              *(f"motor.{k}" for k in ("stall_torque_nm", "no_load_speed_rpm", "stall_current_a", "supply_voltage_v",
                                       "gear_ratio", "encoder_cpr", "rotor_inertia_kgm2", "roller_radius_m")))
-    non_negative(cfg, GROUP, "loadcell.latency_s", "motor.deadband_v", "cable.series_compliance_m_per_n",
+    non_negative(cfg, GROUP, "fusion.command_accel_share", "loadcell.latency_s", "motor.deadband_v",
+                 "cable.series_compliance_m_per_n",
                  "cable.damping_n_s_per_m", "cable.friction_n", "cable.friction_coef", "motor.supply_resistance_ohm",
                  "cable.homing_error_m", "cable.stiffness_error", "pid.kp", "pid.ki", "pid.derivative_time_factor",
                  "pid.kd", "dropouts.outage_start_s", "dropouts.outage_s")

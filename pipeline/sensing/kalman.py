@@ -13,7 +13,14 @@ State x = [τ_s, τ̇_s, b, d, τ_{k−1}, …, τ_{k−L}] (L = the radio laten
                                                               process of variance σ_d², autocorrelation φ^j)
     τ_{k−1} ← τ_s,k + d_k, τ_{k−j−1} ← τ_{k−j}               (delayed-state shift register, no noise)
 
-σ_a = k r T_s ΔV / (J V_s) (:func:`motor_accel_std`). Measurements:
+σ_a = k r T_s ΔV / (J V_s) (:func:`motor_accel_std`) for a typical command change ΔV, and per tick, from the
+commands the rig itself sent, the acceleration the motor model gives them (:class:`CommandAccel`; a voltage step
+ΔV accelerates the winch by T_s ΔV / (J V_s), decaying with the motor time constant τ_m), so that
+
+    Var w_a,k = σ_a² + (β a_k)²,   a_k = k r (T_s / (J V_s)) (V_k−1 − V̄_k−1),   V̄ the command low-passed with τ_m,
+
+β = ``command_share`` (a_k only scales the noise: as a deterministic input the per-cable model is no better than a
+constant, README "Kalman consistency"); the joint filter adds the same term. Measurements:
 
     encoder  z_e,k = τ_s,k + b_k + v_e                        (every tick),
     load cell z_l,k = τ_{k−L} + v_l                            (on arrival: the sample taken L ticks earlier, an
@@ -53,6 +60,7 @@ class KalmanParams:
     latency_s: float
     dynamic_std: float           # σ_d, N: the Gauss–Markov tension share the encoder misses (per-cable filter)
     dynamic_time_s: float        # T_d, s: its correlation time
+    command_share: float         # β: share of the commands' motor acceleration a_k added to σ_a (per-cable filter)
     initial_std: tuple[float, float, float] = (1.0, 1.0, 1.0)   # τ (N), τ̇ (N/s), b (N)
 
     def __post_init__(self) -> None:
@@ -66,9 +74,9 @@ class KalmanParams:
         if not (self.offset_walk > 0 and self.latency_s >= 0):
             raise ValueError(f"KalmanParams: offset_walk must be > 0 and latency_s >= 0, got "
                              f"{self.offset_walk}, {self.latency_s}")
-        if not (self.dynamic_std > 0 and self.dynamic_time_s > 0):
-            raise ValueError(f"KalmanParams: dynamic_std and dynamic_time_s must be > 0, got "
-                             f"{self.dynamic_std}, {self.dynamic_time_s}")
+        if not (self.dynamic_std > 0 and self.dynamic_time_s > 0 and self.command_share >= 0):
+            raise ValueError(f"KalmanParams: dynamic_std and dynamic_time_s must be > 0 and command_share >= 0, got "
+                             f"{self.dynamic_std}, {self.dynamic_time_s}, {self.command_share}")
 
     @property
     def latency_ticks(self) -> int:
@@ -79,6 +87,35 @@ class KalmanParams:
 def motor_accel_std(motor: GearMotor, k: np.ndarray, volts: float) -> np.ndarray:
     """σ_a = k r (T_s/V_s) ΔV / J: the tension acceleration a command change ΔV = ``volts`` produces."""
     return np.asarray(k, dtype=float) * motor.roller_radius * motor.torque_per_volt * volts / motor.inertia
+
+
+class CommandAccel:
+    """a_k = g (V_k−1 − V̄_k−1): the tension acceleration (N/s²) the motor model gives the commands sent so far, with
+    V̄_k = e^(−Δt/τ_m) V̄_k−1 + (1 − e^(−Δt/τ_m)) V_k−1 (V̄_0 = V_0) and g = k r T_s / (J V_s)
+    (:func:`motor_accel_std` of 1 V): after a step ΔV, a = g ΔV e^(−t/τ_m), the no-load winch's k r ω̇.
+    ``gain`` and ``time_constant`` broadcast against the commands (e.g. (R, m) and (R, 1))."""
+
+    def __init__(self, gain: np.ndarray, time_constant: np.ndarray, dt: float) -> None:
+        self.gain = np.asarray(gain, dtype=float)
+        self.decay = np.exp(-dt / np.asarray(time_constant, dtype=float))
+        self.last: np.ndarray | None = None
+        self.lowpassed: np.ndarray | None = None
+
+    @property
+    def accel(self) -> np.ndarray | None:
+        """a_k of the commands pushed so far (None before the first)."""
+        if self.last is None or self.lowpassed is None:
+            return None
+        return self.gain * (self.last - self.lowpassed)
+
+    def push(self, command: np.ndarray) -> None:
+        """The command V_k just sent."""
+        command = np.array(command, dtype=float)
+        if self.last is None or self.lowpassed is None:
+            self.lowpassed = command.copy()
+        else:
+            self.lowpassed = self.decay * self.lowpassed + (1.0 - self.decay) * self.last
+        self.last = command
 
 
 def encoder_tension_covariance(fk: ElasticFk, pose: np.ndarray, k: np.ndarray, length_var: np.ndarray) -> np.ndarray:
@@ -151,6 +188,8 @@ class PerCableKalman:
         model = [_per_cable_model(params, float(a)) for a in params.accel_std]
         self.F = model[0][0]
         self.Q = np.stack([q for _, q in model])
+        self.Q_unit = np.zeros((n, n))                 # Q of a unit white tension acceleration (scaled by (β a_k)²)
+        self.Q_unit[:2, :2] = Q_discrete_white_noise(2, params.dt, 1.0)
         self.innovation = np.full(m, np.nan)     # the last step's normalised load-cell innovation y/√S (NaN: none)
 
     @classmethod
@@ -158,15 +197,15 @@ class PerCableKalman:
         """One filter over the channels of ``filters`` (e.g. the cables of several twin runs), in their order: the
         same arithmetic per channel. They must share dt, the latency and the Gauss–Markov share's model."""
         first = filters[0].params
-        if any((f.params.dt, f.params.latency_s, f.params.dynamic_std, f.params.dynamic_time_s)
-               != (first.dt, first.latency_s, first.dynamic_std, first.dynamic_time_s) for f in filters):
-            raise ValueError("PerCableKalman.concat: every filter needs the same dt, latency_s, dynamic_std and "
-                             "dynamic_time_s")
+        same = ("dt", "latency_s", "dynamic_std", "dynamic_time_s", "command_share")
+        if any(getattr(f.params, a) != getattr(first, a) for f in filters for a in same):
+            raise ValueError(f"PerCableKalman.concat: every filter needs the same {', '.join(same)}")
         out = cls.__new__(cls)
         out.params = replace(first, accel_std=np.concatenate([f.params.accel_std for f in filters]),
                              encoder_std=np.concatenate([f.params.encoder_std for f in filters]),
                              loadcell_std=np.concatenate([f.params.loadcell_std for f in filters]))
         out.h_tau, out.h_enc, out.h_lc, out.F = filters[0].h_tau, filters[0].h_enc, filters[0].h_lc, filters[0].F
+        out.Q_unit = filters[0].Q_unit
         for name in ("x", "P", "Q", "innovation"):
             setattr(out, name, np.concatenate([getattr(f, name) for f in filters]))
         return out
@@ -203,13 +242,18 @@ class PerCableKalman:
         self.P = np.where(ok[:, None, None], P, self.P)
         return np.where(ok, y * y / S, 0.0), ok, np.where(ok, y / np.sqrt(S), np.nan)
 
-    def step(self, z_enc: np.ndarray | None, z_lc: np.ndarray | None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Predict one tick, then fold in the finite measurements (``z_lc``: the load-cell packet arriving this tick,
-        sampled L ticks ago); returns (τ̂ (m,), NIS (m,), dof (m,))."""
+    def step(self, z_enc: np.ndarray | None, z_lc: np.ndarray | None,
+             command_accel: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Predict one tick (``command_accel``: a_k (m,) of the commands, N/s², :class:`CommandAccel`; None: 0), then
+        fold in the finite measurements (``z_lc``: the load-cell packet arriving this tick, sampled L ticks ago);
+        returns (τ̂ (m,), NIS (m,), dof (m,))."""
         m = len(self.x)
         p = self.params
         self.x = self.x @ self.F.T
         self.P = self.F @ self.P @ self.F.T + self.Q
+        if command_accel is not None:
+            self.P = self.P + np.square(p.command_share * np.asarray(command_accel, dtype=float))[:, None, None] \
+                * self.Q_unit
         nis, dof = np.zeros(m), np.zeros(m, dtype=int)
         self.innovation = np.full(m, np.nan)
         for z, h, std in ((z_enc, self.h_enc, p.encoder_std), (z_lc, self.h_lc, p.loadcell_std)):
@@ -316,15 +360,22 @@ class JointKalman:
             nis[rows] = (y[:, None, :] @ np.linalg.solve(S, y[..., None]))[:, 0, 0]
         return nis, dof, white
 
-    def step(self, z_enc: np.ndarray | None, z_lc: np.ndarray | None,
-             bias_map: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray | float, np.ndarray | int]:
-        """Predict one tick, then fold in the finite measurements (``bias_map`` G at the current pose); returns
-        (τ̂ (m,), NIS, dof), for a batch (R, m), (R,), (R,) (NIS NaN where no measurement was used)."""
+    def step(self, z_enc: np.ndarray | None, z_lc: np.ndarray | None, bias_map: np.ndarray | None = None,
+             command_accel: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray | float, np.ndarray | int]:
+        """Predict one tick (``command_accel`` a_k (R, m) as in :class:`PerCableKalman`, adding (β a_k)² to each
+        cable's white tension acceleration), then fold in the finite measurements (``bias_map`` G at the current
+        pose); returns (τ̂ (m,), NIS, dof), for a batch (R, m), (R,), (R,) (NIS NaN where no measurement was used)."""
         B, m = len(self.x), self.m
         if bias_map is not None:
             self.G = np.asarray(bias_map, dtype=float).reshape(B, m, m)
         self.x = (self.F @ self.x[..., None])[..., 0]
         self.P = self.F @ self.P @ self.F.T + self.Q
+        if command_accel is not None:
+            qa = np.square(self.params.command_share * np.asarray(command_accel, dtype=float).reshape(B, m))
+            u = Q_discrete_white_noise(2, self.params.dt, 1.0)
+            for (i, j), share in np.ndenumerate(u):
+                blk = self.P[:, i * m:(i + 1) * m, j * m:(j + 1) * m]
+                blk[:, np.arange(m), np.arange(m)] += share * qa
         nis, dof = np.zeros(B), np.zeros(B, dtype=int)
         self._innovation = np.full((B, m), np.nan)
         if z_enc is not None:

@@ -39,6 +39,7 @@ from pipeline.sensing.desired import DesiredTensions
 from pipeline.sensing.dynamics import TwinDynamics
 from pipeline.sensing.fk_estimate import ElasticFk
 from pipeline.sensing.kalman import (
+    CommandAccel,
     JointKalman,
     KalmanParams,
     PerCableKalman,
@@ -97,6 +98,7 @@ class FusionTuning:
     encoder_model_std_n: float          # N, unmodelled encoder-tension error added to the quantisation
     dynamic_tension_std_n: float        # N, σ_d of the Gauss–Markov tension share the encoder misses (kalman.py)
     dynamic_tension_time_s: float       # s, its correlation time T_d
+    command_accel_share: float          # β of kalman.py: share of the commands' motor acceleration added to σ_a
     complementary_hz: float             # crossover of the complementary filter
 
 
@@ -358,7 +360,7 @@ def simulate_twins(rig: Rig, model: PlatformModel, desired: Sequence[DesiredTens
         kp = KalmanParams(dt=tick, accel_std=motor_accel_std(motors[r], kk, p.fusion.process_voltage_v),
                           offset_walk=p.fusion.offset_walk_n_per_sqrt_s, encoder_std=enc_std, loadcell_std=lc_std,
                           latency_s=lat * tick, dynamic_std=p.fusion.dynamic_tension_std_n,
-                          dynamic_time_s=p.fusion.dynamic_tension_time_s,
+                          dynamic_time_s=p.fusion.dynamic_tension_time_s, command_share=p.fusion.command_accel_share,
                           initial_std=(float(np.max(lc_std)), 1.0, float(np.max(np.hypot(lc_std, enc_std)))))
         kps.append(kp)
         # The Kalman filters measure z_enc = τ + b, so their bias starts at b = z_enc − z_lc = −offset0.
@@ -368,6 +370,10 @@ def simulate_twins(rig: Rig, model: PlatformModel, desired: Sequence[DesiredTens
                                   p.fusion.offset_walk_n_per_sqrt_s / float(np.mean(kk))))
         gains.append(p.pid_gains(kk * np.diag(fk.projector(x0[:6], kk))))
     kf_cable = PerCableKalman.concat([cables[r] for r in E]) if E.size else None
+    # the filters' command-driven acceleration a_k = g (V_k−1 − V̄_k−1) of the estimating runs (kalman.CommandAccel)
+    commands = CommandAccel(np.array([motor_accel_std(motors[r], k_hat(r, lu_enc[r]), 1.0) for r in E.tolist()]
+                                     ).reshape(E.size, c),
+                            np.array([motors[r].time_constant for r in E.tolist()]).reshape(E.size, 1), tick)
     kf_joint = JointKalman.concat([joints[r] for r in E]) if E.size else None
     lpf = [LowPass(c, lowpass_alpha(p.lowpass_hz, 1.0 / p.sensor_hz)) for p in P]
     for r in range(R):
@@ -452,8 +458,11 @@ def simulate_twins(rig: Rig, model: PlatformModel, desired: Sequence[DesiredTens
             rec["complementary"][E, k] = comp.encoder(tau_enc[E])
             if arrived[E].any():
                 comp.loadcell(z_lc[E])
-            tau_kc, nis, dof = kf_cable.step(z_enc[E].ravel(), z_lc[E].ravel() if arrived[E].any() else None)
-            tau_kj, nis_j[E, k], dof_j[E, k] = kf_joint.step(z_enc[E], z_lc[E] if arrived[E].any() else None, G)
+            accel = commands.accel
+            tau_kc, nis, dof = kf_cable.step(z_enc[E].ravel(), z_lc[E].ravel() if arrived[E].any() else None,
+                                             None if accel is None else accel.ravel())
+            tau_kj, nis_j[E, k], dof_j[E, k] = kf_joint.step(z_enc[E], z_lc[E] if arrived[E].any() else None, G,
+                                                             accel)
             rec["kalman_per_cable"][E, k], rec["kalman_joint"][E, k] = tau_kc.reshape(-1, c), tau_kj
             rec["nis"][E, k], rec_dof[E, k] = nis.reshape(-1, c), dof.reshape(-1, c)
             P_cable = kf_cable.tension_var.reshape(-1, c)
@@ -475,6 +484,7 @@ def simulate_twins(rig: Rig, model: PlatformModel, desired: Sequence[DesiredTens
                     pid.reset(np.repeat(np.arange(R) == r, c))
         # 5. PID → motors
         command = pid.step((tau_d - feedback).ravel()).reshape(R, c) + v_ff[:, k]
+        commands.push(command[E])
         volts = np.empty((R, c))
         for m, rows in by_motor:
             volts[rows] = m.effective_voltage(command[rows], bus[rows, None])

@@ -415,6 +415,7 @@ SENSORS = Meaning(
         "fusion": "any", "fusion.filter": "str choice=per_cable|joint", "fusion.process_voltage_v": "num >0",
         "fusion.offset_walk_n_per_sqrt_s": "num >0", "fusion.encoder_model_std_n": "num >0",
         "fusion.dynamic_tension_std_n": "num >0", "fusion.dynamic_tension_time_s": "num >0",
+        "fusion.command_accel_share": "num >=0",
         "fusion.complementary_hz": "num >0",
         "dropouts": "any", **{f"dropouts.{k}": "num >=0 <1" for k in ("packet_loss", "nan_prob", "encoder_loss")},
         "dropouts.outage_start_s": "num >=0", "dropouts.outage_s": "num >=0",

@@ -19,6 +19,9 @@ def test_the_stages_get_the_typed_object_with_the_yaml_values():
     ("uncertain.0.low=1.5", "sensors.uncertain[0]"),             # an empty range
     ("identify.n_trials=0", "sensors.identify.n_trials"),
     ("pid.derivative_time_factor=-1", "sensors.pid.derivative_time_factor"),
+    ("fusion.dynamic_tension_std_n=0", "sensors.fusion.dynamic_tension_std_n"),
+    ("fusion.dynamic_tension_time_s=-0.1", "sensors.fusion.dynamic_tension_time_s"),
+    ("fusion.command_accel_share=-1", "sensors.fusion.command_accel_share"),
 ])
 def test_a_bad_value_is_one_line_naming_its_key(override, key):
     with pytest.raises(ConfigError) as err:

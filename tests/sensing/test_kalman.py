@@ -5,7 +5,16 @@ import numpy as np
 import pytest
 
 from pipeline.sensing.evaluate import averaged_nis, rmse
-from pipeline.sensing.kalman import JointKalman, KalmanParams, PerCableKalman, gauss_markov, nis_bounds
+from pipeline.sensing.kalman import (
+    CommandAccel,
+    JointKalman,
+    KalmanParams,
+    PerCableKalman,
+    gauss_markov,
+    motor_accel_std,
+    nis_bounds,
+)
+from pipeline.sensing.motor import GearMotor
 
 DT, LAT, N = 0.01, 0.03, 3000
 ACC, WALK, ENC, LC = 20.0, 0.05, 0.03, 0.15
@@ -40,7 +49,7 @@ def scenario(seed=0, gap=None, dyn=DYN):
 def params(latency=LAT, dyn=DYN):
     return KalmanParams(dt=DT, accel_std=np.full(8, ACC), offset_walk=WALK, encoder_std=np.full(8, ENC),
                         loadcell_std=np.full(8, LC), latency_s=latency, dynamic_std=dyn, dynamic_time_s=DYN_T,
-                        initial_std=(0.5, 5.0, 1.5))
+                        command_share=1.0, initial_std=(0.5, 5.0, 1.5))
 
 
 def run(f, enc, lc):
@@ -138,6 +147,37 @@ def test_delayed_load_cell_update_equals_the_update_without_latency():
     assert worst < 1e-9
 
 
+def test_command_acceleration_is_the_no_load_winch_response_to_a_voltage_step():
+    """After a command step ΔV the no-load motor J θ̈ = T_s V / V_s − (T_s / ω₀) θ̇ accelerates as
+    θ̈(t) = (T_s ΔV / (J V_s)) e^(−t/τ_m), τ_m = J ω₀ / T_s (integrated here by scipy); CommandAccel gives k r θ̈ at
+    the ticks after the step from the commands alone."""
+    from scipy.integrate import solve_ivp
+    motor = GearMotor(stall_torque=4.81, no_load_speed=68.0 * 2 * np.pi / 60, stall_current=3.0, supply_voltage=24.0, gear_ratio=150.0,
+                      encoder_cpr=64.0, rotor_inertia=1.5e-6, roller_radius=0.01, deadband_v=0.0,
+                      supply_resistance=0.0)
+    k, dv, v0 = np.array([9000.0, 4000.0]), 2.0, 3.0
+    cmd = CommandAccel(motor_accel_std(motor, k, 1.0), np.array([motor.time_constant]), DT)
+    assert cmd.accel is None
+    J, Ts, Vs = motor.inertia, motor.torque_per_volt * motor.supply_voltage, motor.supply_voltage
+    w0 = Ts / motor.damping
+
+    def rhs(t, y, v):
+        return [(Ts * v / Vs - Ts / w0 * y[0]) / J]
+
+    speed0 = solve_ivp(rhs, (0, 5.0), [0.0], args=(v0,), rtol=1e-10, atol=1e-12).y[0, -1]   # settled at v0
+    got, want = [], []
+    cmd.push(np.full(2, v0))
+    for n in range(1, 30):                            # the step is sent at tick 1, held over each tick
+        cmd.push(np.full(2, v0 + dv))
+        a = cmd.accel
+        assert a is not None
+        got.append(a)
+        t = (n - 1) * DT                              # time since the step at the start of the next tick
+        sol = solve_ivp(rhs, (0, t + 1e-12), [speed0], args=(v0 + dv,), rtol=1e-10, atol=1e-12)
+        want.append(k * motor.roller_radius * rhs(t, sol.y[:, -1], v0 + dv)[0])
+    assert np.allclose(np.array(got), np.array(want), rtol=1e-5, atol=1e-6)
+
+
 def test_nis_bounds():
     lo, hi = nis_bounds(np.array([0, 1, 2]))
     assert np.isnan(lo[0]) and lo[1] == pytest.approx(0.000982, rel=1e-3) and hi[2] == pytest.approx(7.378, rel=1e-3)
@@ -146,10 +186,13 @@ def test_nis_bounds():
 def test_bad_parameters_refused():
     with pytest.raises(ValueError, match="encoder_std"):
         KalmanParams(dt=DT, accel_std=np.full(8, ACC), offset_walk=WALK, encoder_std=np.zeros(8),
-                     loadcell_std=np.full(8, LC), latency_s=LAT, dynamic_std=DYN, dynamic_time_s=DYN_T)
+                     loadcell_std=np.full(8, LC), latency_s=LAT, dynamic_std=DYN, dynamic_time_s=DYN_T,
+                     command_share=1.0)
     with pytest.raises(ValueError, match="dt"):
         KalmanParams(dt=0.0, accel_std=np.full(8, ACC), offset_walk=WALK, encoder_std=np.full(8, ENC),
-                     loadcell_std=np.full(8, LC), latency_s=LAT, dynamic_std=DYN, dynamic_time_s=DYN_T)
+                     loadcell_std=np.full(8, LC), latency_s=LAT, dynamic_std=DYN, dynamic_time_s=DYN_T,
+                     command_share=1.0)
     with pytest.raises(ValueError, match="dynamic_std"):
         KalmanParams(dt=DT, accel_std=np.full(8, ACC), offset_walk=WALK, encoder_std=np.full(8, ENC),
-                     loadcell_std=np.full(8, LC), latency_s=LAT, dynamic_std=0.0, dynamic_time_s=DYN_T)
+                     loadcell_std=np.full(8, LC), latency_s=LAT, dynamic_std=0.0, dynamic_time_s=DYN_T,
+                     command_share=1.0)
