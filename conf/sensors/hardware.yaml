@@ -74,19 +74,20 @@ pid:
   reset_on_update: false # true: integral restarted at every desired-tension update (a hypothesis about the seed's firmware)
 
 fusion:
-  filter: per_cable      # per_cable: eight 3-state filters | joint: one 24-state filter with the bias shape of the FK
-  process_voltage_v: 0.6 # command change the motor model turns into the tension-acceleration noise σ_a (kalman.py);
-                         #   measured (sensors.ablation=false, seeds 0/1/2): 0.6 V gives σ_a 0.9/1.1/1.0 × the std of
-                         #   the twin's true τ̈ (2.0 V: 2.9–3.6 ×) and Kalman RMSE 0.272 N (2.0 V: 0.276); 0.3 V makes the
-                         #   per-cable filters over-confident (NIS/dof 1.4–1.7, 88–89 % within the 95 % bounds)
-  offset_walk_n_per_sqrt_s: 0.2  # random walk of the encoder-tension bias
+  filter: per_cable      # per_cable: eight filters [τ_s, τ̇_s, b, d, delayed τ] | joint: one 24-state filter with the bias
+                         #   shape of the FK (kalman.py)
+  process_voltage_v: 0.15  # command change the motor model turns into the floor σ_a of the white tension acceleration
+                           #   (kalman.motor_accel_std; 0.15 V: σ_a ≈ 83 N/s²); the commands' own acceleration is added
+                           #   per tick (command_accel_share). Chosen with the three keys below on the twin's tuning
+                           #   seeds 10/11 (never the reported 0/1/2) for the consistency tests: README "Kalman consistency"
+  offset_walk_n_per_sqrt_s: 0.1  # random walk of the encoder-tension bias b (the slow FK error: wrench, stiffness)
   encoder_model_std_n: 0.01      # unmodelled encoder-tension error added to the quantisation noise
-  dynamic_tension_std_n: 0.25   # per-cable filter: σ_d of the share of the true tension the encoder's quasi-static
-                                 #   FK misses, a first-order Gauss–Markov state (kalman.py); measured on the twin
-                                 #   (tuning seeds 10/11): 0.16–0.33 N, README "Kalman consistency"
+  dynamic_tension_std_n: 0.1     # per-cable filter: σ_d of the share d of the true tension the encoder's quasi-static
+                                 #   FK misses (the platform's vibration on its cables, 18 Hz), a first-order
+                                 #   Gauss–Markov state (kalman.py); measured on the twin: 0.1–0.25 N
   dynamic_tension_time_s: 0.1    # its correlation time T_d (measured: 0.1–0.3 s)
-  command_accel_share: 1.0       # per-cable filter: β, the share of the motor acceleration of the commands the rig
-                                 #   sent (kalman.command_accel) added to σ_a each tick; 0 = σ_a alone
+  command_accel_share: 1.0       # β: the share of the motor acceleration of the commands the rig sent
+                                 #   (kalman.CommandAccel) added to σ_a each tick, both filters; 0 = σ_a alone
   complementary_hz: 0.3  # crossover of the complementary filter
 
 dropouts:                # radio faults on the load-cell packets; the filters coast, the gaps are counted
