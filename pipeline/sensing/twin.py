@@ -226,7 +226,7 @@ class TwinResult:
     stop_time: float
     gains: PidGains
     loop_delay: float
-    accel_std: np.ndarray       # (m,) the Kalman filters' white tension-acceleration σ_a (N/s²)
+    accel_std: np.ndarray       # (m,) the filters' floor σ_a of the white tension acceleration (N/s²; + commands' term)
     tension_cov: dict[str, np.ndarray]   # per filter (K, m, m): its covariance of τ̂ after the tick's update
     innovation: dict[str, np.ndarray]    # per filter (K, m): the load-cell innovation whitened by its S (NaN: none)
 
