@@ -56,7 +56,7 @@ def main() -> bool:
     jobs = [(r, seed) for _, r, seed in ex.batch(ex.plan(base, s), s)]
     sources = {src: desired_source(src, ccfg, rig, model, traj.t, ref) for src in ("model", "twin")}
     dyn = TwinDynamics(rig, model, base.sim_dt, int(round(base.tick / base.sim_dt)))
-    fk = ElasticFk(rig)
+    fk = ElasticFk(rig, slack=True)
 
     def args():                   # fresh desired sources (the twin source's controllers keep state) and generators
         return ([sources[r.source](r.params.update_hz) for r, _ in jobs], [cells[r.noise_unit] for r, _ in jobs],

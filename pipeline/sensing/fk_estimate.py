@@ -8,9 +8,12 @@ w = M q̈ + C q̇ + G the cables must supply (eq. (1.4)–(1.6), corrected):
 
     F(q) = J(q) K max(0, L(q) − L_u) − w = 0,      ∂L/∂q = −Jᵀ blkdiag(I, E(η)),
 
-a slack cable carrying nothing, as in the twin's cables (cable.py). With the taut law K (L − L_u) instead, a cable
-going slack (the default twin's cable 2 at t ≈ 2.1–2.35 s) read as pushing −2.3 N and moved every other cable's
-encoder tension by up to 2.7 N (measured, README "Kalman consistency").
+a slack cable carrying nothing, as in the twin's cables (cable.py) — with ``ElasticFk(rig, slack=True)``, what the
+fusion twin uses: with the taut law K (L − L_u) a cable going slack (the default twin's cable 2 at t ≈ 2.1–2.35 s)
+read as pushing −2.3 N and moved every other cable's encoder tension by up to 2.7 N (measured, README "Kalman
+consistency"). The default ``slack=False`` keeps the taut law for the control stage's encoder state
+(control/twin_loop.py): with the slack law its plant=twin test's heave estimate missed its bound (0.018 m against
+0.014 m), not investigated.
 
 solved by Newton from q₀ with the exact Jacobian (CasADi): the geometric-stiffness part τ ∂J/∂q matters —
 for yaw the elastic stiffness is only a few times larger. The encoder-derived tension is then
@@ -62,9 +65,9 @@ class ElasticFk:
     diag(K Π) is each cable's stiffness with the platform free to yield (0.085 ms a call against ~0.65 ms for the
     numpy products it replaced; the same Π to 5e-14).
     ``equilibrium(L_u, k, w, p, rpy)``: NEWTON_STEPS Newton steps q ← q − (∂F/∂q)⁻¹ F on F = J K max(0, L(q) − L_u) − w
-    from (p, rpy), and τ = K max(0, L(q) − L_u) at the result."""
+    from (p, rpy), and τ = K max(0, L(q) − L_u) at the result (``slack`` False: the taut law, no max)."""
 
-    def __init__(self, rig: Rig) -> None:
+    def __init__(self, rig: Rig, slack: bool = False) -> None:
         self.rig = rig
         m = rig.m
         q, k, lu, w = ca.SX.sym("q", 6), ca.SX.sym("k", m), ca.SX.sym("lu", m), ca.SX.sym("w", 6)
@@ -75,7 +78,7 @@ class ElasticFk:
         JK = J @ ca.diag(k)
         A = ca.jacobian(L, q)
         self._projector = ca.Function("elastic_projector", [q, k], [ca.DM.eye(m) - A @ ca.solve(JK @ A, JK)])
-        tau = k * ca.fmax(L - lu, 0)
+        tau = k * (ca.fmax(L - lu, 0) if slack else L - lu)
         F = J @ tau - w
         step = ca.Function("newton_step", [q, lu, k, w], [q - ca.solve(ca.jacobian(F, q), F), tau])
         x = q

@@ -97,4 +97,4 @@ def twin_setup(rig: Rig, sensors: SensorsConfig, rig_cable: Mapping[str, Any], c
     if not np.all(np.isfinite(k)) or np.any(k <= 0):
         raise ConfigError(f"sensors.cable.series_compliance_m_per_n: gives a non-positive cable stiffness {k}; "
                           "check rig.cable.youngs_modulus_pa and rig.cable.diameter")
-    return TwinSetup(rig, model, plant.loadcells, traj, home, ref1, ref, base, plant.dyn, ElasticFk(rig))
+    return TwinSetup(rig, model, plant.loadcells, traj, home, ref1, ref, base, plant.dyn, ElasticFk(rig, slack=True))

@@ -291,7 +291,7 @@ def simulate_twins(rig: Rig, model: PlatformModel, desired: Sequence[DesiredTens
     tick = p0.tick
     n_sub = int(round(tick / p0.sim_dt))
     dyn = dynamics or TwinDynamics(rig, model, p0.sim_dt, n_sub)
-    fk = fk or ElasticFk(rig)
+    fk = fk or ElasticFk(rig, slack=True)
     theta = np.column_stack([p.theta() for p in P])
     K = int(np.floor((t_ref[-1] - t_ref[0]) / tick + 1e-9)) + 1
     t = t_ref[0] + tick * np.arange(K)

@@ -1,5 +1,6 @@
 import numpy as np
 import pytest
+from scipy.optimize import lsq_linear
 
 from pipeline.rig.kinematics import cable_lengths, rotation_rpy, structure_matrix
 from pipeline.rig.statics import gravity_wrench, min_std_tensions
@@ -55,3 +56,24 @@ def test_bad_lengths_do_not_crash():
     lu, k, _ = stretched(np.r_[RIG.home, 0, 0, 0])
     est = FK.estimate(np.r_[lu[:7], -1.0], k, gravity_wrench(RIG), RIG.home, np.zeros(3))
     assert not est.ok
+
+
+def test_a_slack_cable_carries_nothing_with_the_slack_law():
+    """A cable whose unstretched length exceeds its span: with ``slack=True`` the equilibrium the other seven hold is
+    found (that cable at 0 N, J τ = w); the taut law makes it push and moves every other tension."""
+    pose = np.r_[RIG.home, 0.0, 0.0, 0.0]
+    R = rotation_rpy(pose[3:])
+    J = structure_matrix(RIG, pose[:3], R)
+    L = cable_lengths(RIG, pose[:3], R)[0]
+    k = stiffness(L, 76e9, 0.001, 1e-4)
+    # seven taut cables (tensions near the weight's, >= 0.5 N) and the wrench w they hold, cable 2 slack
+    keep = np.arange(8) != 2
+    tau = np.zeros(8)
+    tau[keep] = lsq_linear(J[0][:, keep], np.asarray(gravity_wrench(RIG)).ravel(), bounds=(0.5, 60.0)).x
+    w = J[0] @ tau
+    lu = L - tau / k
+    lu[2] = L[2] + 2e-3                                  # 2 mm of slack
+    q, t_slack = ElasticFk(RIG, slack=True).equilibrium(lu, k, w, pose[:3] + 1e-4, pose[3:])
+    assert np.allclose(q, pose, atol=1e-6) and t_slack[2] == 0.0 and np.allclose(t_slack, tau, atol=1e-3)
+    _, t_taut = FK.equilibrium(lu, k, w, pose[:3] + 1e-4, pose[3:])
+    assert t_taut[2] < -1.0 and np.max(np.abs(np.delete(t_taut - tau, 2))) > 0.5
