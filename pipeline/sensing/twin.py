@@ -39,6 +39,7 @@ from pipeline.sensing.desired import DesiredTensions
 from pipeline.sensing.dynamics import TwinDynamics
 from pipeline.sensing.fk_estimate import ElasticFk
 from pipeline.sensing.kalman import (
+    CommandAccel,
     JointKalman,
     KalmanParams,
     PerCableKalman,
@@ -95,6 +96,9 @@ class FusionTuning:
     process_voltage_v: float            # command change the motor model turns into σ_a (kalman.motor_accel_std)
     offset_walk_n_per_sqrt_s: float     # N/√s
     encoder_model_std_n: float          # N, unmodelled encoder-tension error added to the quantisation
+    dynamic_tension_std_n: float        # N, σ_d of the Gauss–Markov tension share the encoder misses (kalman.py)
+    dynamic_tension_time_s: float       # s, its correlation time T_d
+    command_accel_share: float          # β of kalman.py: share of the commands' motor acceleration added to σ_a
     complementary_hz: float             # crossover of the complementary filter
 
 
@@ -222,7 +226,7 @@ class TwinResult:
     stop_time: float
     gains: PidGains
     loop_delay: float
-    accel_std: np.ndarray       # (m,) the Kalman filters' white tension-acceleration σ_a (N/s²)
+    accel_std: np.ndarray       # (m,) the filters' floor σ_a of the white tension acceleration (N/s²; + commands' term)
     tension_cov: dict[str, np.ndarray]   # per filter (K, m, m): its covariance of τ̂ after the tick's update
     innovation: dict[str, np.ndarray]    # per filter (K, m): the load-cell innovation whitened by its S (NaN: none)
 
@@ -287,7 +291,7 @@ def simulate_twins(rig: Rig, model: PlatformModel, desired: Sequence[DesiredTens
     tick = p0.tick
     n_sub = int(round(tick / p0.sim_dt))
     dyn = dynamics or TwinDynamics(rig, model, p0.sim_dt, n_sub)
-    fk = fk or ElasticFk(rig)
+    fk = fk or ElasticFk(rig, slack=True)
     theta = np.column_stack([p.theta() for p in P])
     K = int(np.floor((t_ref[-1] - t_ref[0]) / tick + 1e-9)) + 1
     t = t_ref[0] + tick * np.arange(K)
@@ -355,7 +359,8 @@ def simulate_twins(rig: Rig, model: PlatformModel, desired: Sequence[DesiredTens
         enc_std = np.sqrt(np.diag(enc_cov))
         kp = KalmanParams(dt=tick, accel_std=motor_accel_std(motors[r], kk, p.fusion.process_voltage_v),
                           offset_walk=p.fusion.offset_walk_n_per_sqrt_s, encoder_std=enc_std, loadcell_std=lc_std,
-                          latency_s=lat * tick,
+                          latency_s=lat * tick, dynamic_std=p.fusion.dynamic_tension_std_n,
+                          dynamic_time_s=p.fusion.dynamic_tension_time_s, command_share=p.fusion.command_accel_share,
                           initial_std=(float(np.max(lc_std)), 1.0, float(np.max(np.hypot(lc_std, enc_std)))))
         kps.append(kp)
         # The Kalman filters measure z_enc = τ + b, so their bias starts at b = z_enc − z_lc = −offset0.
@@ -365,6 +370,10 @@ def simulate_twins(rig: Rig, model: PlatformModel, desired: Sequence[DesiredTens
                                   p.fusion.offset_walk_n_per_sqrt_s / float(np.mean(kk))))
         gains.append(p.pid_gains(kk * np.diag(fk.projector(x0[:6], kk))))
     kf_cable = PerCableKalman.concat([cables[r] for r in E]) if E.size else None
+    # the filters' command-driven acceleration a_k = g (V_k−1 − V̄_k−1) of the estimating runs (kalman.CommandAccel)
+    commands = CommandAccel(np.array([motor_accel_std(motors[r], k_hat(r, lu_enc[r]), 1.0) for r in E.tolist()]
+                                     ).reshape(E.size, c),
+                            np.array([motors[r].time_constant for r in E.tolist()]).reshape(E.size, 1), tick)
     kf_joint = JointKalman.concat([joints[r] for r in E]) if E.size else None
     lpf = [LowPass(c, lowpass_alpha(p.lowpass_hz, 1.0 / p.sensor_hz)) for p in P]
     for r in range(R):
@@ -449,11 +458,14 @@ def simulate_twins(rig: Rig, model: PlatformModel, desired: Sequence[DesiredTens
             rec["complementary"][E, k] = comp.encoder(tau_enc[E])
             if arrived[E].any():
                 comp.loadcell(z_lc[E])
-            tau_kc, nis, dof = kf_cable.step(z_enc[E].ravel(), z_lc[E].ravel() if arrived[E].any() else None)
-            tau_kj, nis_j[E, k], dof_j[E, k] = kf_joint.step(z_enc[E], z_lc[E] if arrived[E].any() else None, G)
+            accel = commands.accel
+            tau_kc, nis, dof = kf_cable.step(z_enc[E].ravel(), z_lc[E].ravel() if arrived[E].any() else None,
+                                             None if accel is None else accel.ravel())
+            tau_kj, nis_j[E, k], dof_j[E, k] = kf_joint.step(z_enc[E], z_lc[E] if arrived[E].any() else None, G,
+                                                             accel)
             rec["kalman_per_cable"][E, k], rec["kalman_joint"][E, k] = tau_kc.reshape(-1, c), tau_kj
             rec["nis"][E, k], rec_dof[E, k] = nis.reshape(-1, c), dof.reshape(-1, c)
-            P_cable = kf_cable.P[:, 0, 0].reshape(-1, c)
+            P_cable = kf_cable.tension_var.reshape(-1, c)
             cov["kalman_per_cable"][E, k] = P_cable[:, :, None] * np.eye(c)
             cov["kalman_joint"][E, k] = kf_joint.tension_cov
             innov["kalman_per_cable"][E, k] = kf_cable.innovation.reshape(-1, c)
@@ -472,6 +484,7 @@ def simulate_twins(rig: Rig, model: PlatformModel, desired: Sequence[DesiredTens
                     pid.reset(np.repeat(np.arange(R) == r, c))
         # 5. PID → motors
         command = pid.step((tau_d - feedback).ravel()).reshape(R, c) + v_ff[:, k]
+        commands.push(command[E])
         volts = np.empty((R, c))
         for m, rows in by_motor:
             volts[rows] = m.effective_voltage(command[rows], bus[rows, None])
