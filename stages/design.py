@@ -21,7 +21,8 @@ from pipeline.rig.workspace import grid_positions
 log = logging.getLogger(__name__)
 
 
-@stage("design", reads=("rig", "workspace.cases", "workspace.frame_member_m", "workspace.grid", "trajectory",
+@stage("design", reads=("rig", "workspace.cases", "workspace.frame_member_m", "workspace.grid",
+                       "workspace.drone_on_deck", "trajectory",
                        "landing.mass_kg", "landing.time_s", "landing.payload", "landing.drone", "design"),
        on_request=True)
 def run(ctx: StageContext) -> dict[str, Any]:
@@ -30,13 +31,15 @@ def run(ctx: StageContext) -> dict[str, Any]:
     rig_cfg, base_rig, ref, rng = ctx.cfg.plain["rig"], ctx.cfg.rig, cfg.reference, cfg.ranges
     base = study.base(cfg, rig_cfg, base_rig)
     drone, margin = study.drone(cfg, lcfg)
+    on_deck = study.on_deck(ws, lcfg)
     names = list(cfg.objectives)
     reference = objectives.scaled_rotations(from_params(ctx.cfg.trajectory), ref.rotation_scale)
 
     def setup(step: float, stride: int, builder: bool = True) -> search.Setup:
         return search.Setup(base, grid_positions(base_rig.bounds, step, ws["grid"]), ws["cases"],
                             ws["frame_member_m"] or None, reference, ref.tension_min, ref.tension_max, stride,
-                            (float(lcfg["mass_kg"]), float(lcfg["time_s"])), drone, lcfg["payload"], builder, margin)
+                            (float(lcfg["mass_kg"]), float(lcfg["time_s"])), drone, lcfg["payload"], builder, margin,
+                            on_deck=on_deck)
 
     fingerprint = {"design": {k: v for k, v in asdict(cfg).items() if k not in study.SEARCH_ONLY}, "rig": rig_cfg,
                    "workspace": ws, "trajectory": ctx.cfg.trajectory.as_dict(), "landing": lcfg,
@@ -66,7 +69,7 @@ def run(ctx: StageContext) -> dict[str, Any]:
     final_s = time.perf_counter() - start
     _write(ctx, trials, names, chosen, final_designs, final, reading, base, verdict, cfg, paper, drone)
     return study.metrics(name, path, names, constraints_met, trials, evaluated, before, search_s, final_s, cfg,
-                         front, final_designs, chosen, final, reading, paper, verdict)
+                         front, final_designs, chosen, final, reading, paper, verdict, on_deck is not None)
 
 
 def _write(ctx: StageContext, trials: list, names: list[str], chosen: list, final_designs: dict[str, space.Design],

@@ -4,3 +4,6 @@
 stages: [design]
 landing:
   payload: rigid   # the drone as a rigid body on the deck (issue 30); the default run keeps point_mass
+workspace:
+  drone_on_deck: true   # the 8 cases' and the held-out orientations' statics carry the landed drone (the workspace
+                        # stage's gravity wrench, as landing.payload models it); the seven's paper reading does not

@@ -87,6 +87,8 @@ class Setup:
     deck_margin: float = 0.0                    # landing.drone.deck_margin_m
     outline: bool = True                        # False: the base's parts may reach past a small deck (mass only)
     drone_volume: bool = True                   # False: cables may cross a landed drone (the paper's reading)
+    on_deck: Drone | None = None                # workspace.drone_on_deck: the drone in the cases' statics (as
+                                                #   payload_model models it, parts.loaded); None: the platform alone
 
 
 def suggest(trial: Trial, space: Space) -> Design:
@@ -133,8 +135,9 @@ def params_of(design: Design, space: Space, pattern: str = "cross") -> dict[str,
 
 def evaluate(design: Design, setup: Setup, name: str = "candidate") -> dict[str, Any]:
     """The objectives of one design: per-case feasible % (and within the rig's limits, and without the drone's
-    volume) on setup.positions, the reference's infeasible % within [setup.tension_min, setup.tension_max];
-    ``error`` when it is no rig (or, with ``setup.builder``, one a builder would refuse)."""
+    volume) on setup.positions, ``setup.on_deck`` in the statics, the reference's infeasible % within
+    [setup.tension_min, setup.tension_max]; ``error`` when it is no rig (or, with ``setup.builder``, one a
+    builder would refuse)."""
     why = deck_violation(design, setup) or (builder_violation(design, setup.base) if setup.base.parts else None)
     mass_model = "parts" if setup.base.parts is not None else "fixed"
     try:
@@ -145,7 +148,8 @@ def evaluate(design: Design, setup: Setup, name: str = "candidate") -> dict[str,
     why = why or (drone_route_violation(rig, design, box) if box is not None else None)
     if why is not None and setup.builder:
         return {**INVALID, "error": why}
-    shares = objectives.workspace_shares(rig, setup.positions, setup.cases, setup.frame_section, box)
+    statics = loaded(rig, setup.on_deck, setup.payload_model)   # the workspace stage's drone_on_deck wrench
+    shares = objectives.workspace_shares(statics, setup.positions, setup.cases, setup.frame_section, box)
     kg, t_land = setup.payload
     if setup.drone is not None and kg > 0:
         bad = objectives.reference_infeasible(rig, setup.reference, setup.tension_min, setup.tension_max,

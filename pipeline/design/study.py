@@ -19,7 +19,7 @@ from pipeline.errors import ConfigError
 from pipeline.rig.config import MIN_CLEARANCE
 from pipeline.rig.cube import variant as cube_variant
 from pipeline.rig.geometry import Rig
-from pipeline.rig.parts import Drone, drone_from_dict
+from pipeline.rig.parts import Drone, PartsError, drone_from_dict
 from pipeline.rig.trends import VARIANTS
 
 log = logging.getLogger(__name__)
@@ -164,12 +164,14 @@ CONDITIONS = {
     "same": "the seven and the finalists alike: mass, CoM, inertia as design.mass_model gives them (parts: the base "
             "rig's parts under the search's design.deck_thickness_m deck; on a deck too small for them the "
             "electronics reach past it, for the mass only), "
-            "the landing's drone (landing.payload) from landing.time_s in the reference, and in the cases no cable "
-            "through the landed rigid drone's volume",
+            "the landing's drone (landing.payload) from landing.time_s in the reference, and in the cases (the 8 "
+            "and the held-out) no cable through the landed rigid drone's volume and, with workspace.drone_on_deck, "
+            "its weight in the statics (the workspace stage's gravity wrench of the platform carrying it)",
     "seven_not_charged_drone_volume": "as 'same', but the seven's cases ignore the drone's volume (their decks are "
                                       "smaller than its feet, so charging it is the drone not fitting)",
     "paper_reading": "the seven with the seed's fixed mass as a solid cuboid (Table 3.2's reading), cases without "
-                     "the drone's volume, the same drone in the reference; the finalists as in 'same'",
+                     "the drone's volume or weight (the platform alone), the same drone in the reference; the "
+                     "finalists as in 'same'",
 }
 """What each verdict of :func:`finals` compares (metrics targets.*.conditions)."""
 
@@ -186,7 +188,7 @@ def finals(final_setup: search.Setup, held_setup: search.Setup, paper: dict[str,
     fixed = replace(final_setup.base, parts=None)
     setups = {"held": held_setup, "held_seven": replace(held_setup, outline=False), "final": final_setup,
               "final_seven": replace(final_setup, outline=False),
-              "paper_reading": replace(final_setup, base=fixed, drone_volume=False)}
+              "paper_reading": replace(final_setup, base=fixed, drone_volume=False, on_deck=None)}
     jobs = [(k, n, d) for stage in ("held", "final") for k, group in ((stage, designs), (f"{stage}_seven", paper))
             for n, d in group.items()] + [("paper_reading", n, d) for n, d in paper.items()]
     out = reevaluate(setups, jobs, workers)
@@ -244,6 +246,17 @@ def drone(cfg: DesignConfig, landing: dict[str, Any]) -> tuple[Drone | None, flo
     return body, margin
 
 
+def on_deck(workspace: dict[str, Any], landing: dict[str, Any]) -> Drone | None:
+    """The drone the cases' statics carry (``workspace.drone_on_deck``, the workspace stage's switch; modelled as
+    ``landing.payload``, pipeline.rig.parts.loaded), None for the platform alone."""
+    if not workspace["drone_on_deck"]:
+        return None
+    try:
+        return drone_from_dict(landing)
+    except PartsError as exc:
+        raise ConfigError(str(exc)) from None
+
+
 def paper_designs(rig: Rig) -> dict[str, space.Design]:
     """Table 3.2's seven designs: the base rig and its six +-50 % variants."""
     return {"d0": space.of_cube(rig),
@@ -253,10 +266,11 @@ def paper_designs(rig: Rig) -> dict[str, space.Design]:
 def metrics(name: str, path: Path, names: list[str], constraints_met: bool, trials: list, evaluated: int,
             before: int, search_s: float, final_s: float, cfg: DesignConfig, front: list,
             designs: dict[str, space.Design], chosen: list, final: dict[str, Any], reading: dict[str, Any],
-            paper: dict[str, space.Design], verdict: dict[str, Any]) -> dict[str, Any]:
-    """The design stage's metrics.json."""
+            paper: dict[str, space.Design], verdict: dict[str, Any], final_on_deck: bool) -> dict[str, Any]:
+    """The design stage's metrics.json; ``final_on_deck``: the cases' statics carried the drone."""
     return {
         "study": name, "storage": str(path), "objectives": names, "constraints_met": constraints_met,
+        "cases_drone_on_deck": final_on_deck,
         "trials": len(trials), "trials_evaluated_this_run": evaluated, "trials_stored_before": before,
         "search_s": round(search_s, 1), "final_s": round(final_s, 1),
         "search_grid_step_m": cfg.grid_step_m, "final_grid_step_m": cfg.final_grid_step_m,
