@@ -115,6 +115,7 @@ def test_parts_and_rigid_drone_finalists_are_buildable(tmp_path):
                    run_dir=tmp_path / "run", check=True)
     m = metrics(tmp_path / "run", "design")
     assert m["finalists"] and all(f["buildable"] and f["mass_model"] == "parts" for f in m["finalists"].values())
+    assert m["cases_drone_on_deck"] is True   # experiment=design_search: workspace.drone_on_deck, cases' statics
     assert set(m["targets"]["held_out"]["lead_pp"]) == set(m["finalists"])
     assert len(m["targets"]["held_out"]["cases_rpy_deg"]) == 2
     # the seven under the finalists' conditions (their own parts) and in the paper's reading (fixed 0.858 kg)
