@@ -57,9 +57,9 @@ def run(ctx: StageContext) -> dict[str, Any]:
              cfg.workers)
     start = time.perf_counter()
     evaluated, trials, front, constraints_met = study.search_front(
-        optuna_study, sp, names, budget, setup(cfg.grid_step_m, ref.stride), enqueue)
+        optuna_study, sp, names, budget, study.with_lead(setup(cfg.grid_step_m, ref.stride), paper, names), enqueue)
     search_s = time.perf_counter() - start
-    chosen = search.finalists(front, cfg.finalists_max)
+    chosen = search.finalists(front, cfg.finalists_max, names)
     final_designs = {f"opt_t{t.number:04d}": search.design_of(t.params) for t in chosen}
     start = time.perf_counter()
     held_cases = study.held_out_cases(ctx.cfg.trajectory.as_dict(), cfg.held_out_orientations, cfg.seed)

@@ -15,7 +15,8 @@ storage: data/design/optuna.journal  # Optuna JournalStorage file (relative to t
                          #   resumes from it. The study inside is named by the hash of this config.
 grid_step_m: 0.03        # search grid (cell centres over the frame)
 final_grid_step_m: 0.01  # finalists and the seven Table 3.2 designs: the paper's 1 cm grid
-finalists_max: 10        # Pareto-set members re-evaluated and written as rig configs (spread along the front)
+finalists_max: 5         # Pareto-set members re-evaluated at 1 cm and written as rig configs (with the lead objective:
+                         #   the front's 5 largest leads, else spread along the front); each costs 2 re-evaluations
 pulley_travel_m: 0.0     # pulleys move up to this far from their corner along one frame member (0: at the corners)
 patterns: [cross, straight, tiers, per_cable]  # cross = D0's, straight, tiers = one kind per cable group,
                          #   per_cable = one kind per cable (kinds: pipeline/design/space.py)
@@ -26,7 +27,10 @@ mass_model: parts       # candidates' mass, CoM, inertia from the base rig's par
                          # mass as a solid cuboid (issue 17's search). The payload model: landing.payload
 deck_thickness_m: 0.006  # candidates' deck plate (the base rig's material), ASSUMED 6 mm: D0's 25 mm block leaves no
                          # room under it for the electronics (they hang below it), a built design carries them inside
-objectives: [worst_case_pct, reference_infeasible_pct]  # optional third: wrench_worst_case_pct (2-30 N share)
+objectives: [worst_case_pct, reference_infeasible_pct, lead_over_seven_pp]  # lead_over_seven_pp (issue 30's
+                         #   target): min over the cases of (feasible % - the seven Table 3.2 designs' best there), the
+                         #   seven scored once per run on the search grid under the same conditions; with it the
+                         #   finalists are the front's largest leads. Optional: wrench_worst_case_pct (2-30 N share)
 ranges:
   width_m: [0.14, 0.24]          # the rigid drone (landing.drone) needs >= 0.14 m: of Table 3.2 only W2 0.15 inside
   height_m: [0.044, 0.08]        # the electronics need >= 0.0435 m under a 6 mm deck (no Table 3.2 design inside)

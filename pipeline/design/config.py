@@ -12,7 +12,7 @@ from pipeline.errors import finite, in_range, non_negative, positive, require
 GROUP = "design"
 
 PATTERNS = ("cross", "straight", "tiers", "per_cable")
-OBJECTIVES = ("worst_case_pct", "reference_infeasible_pct", "wrench_worst_case_pct")
+OBJECTIVES = ("worst_case_pct", "reference_infeasible_pct", "wrench_worst_case_pct", "lead_over_seven_pp")
 REQUIRED = OBJECTIVES[:2]
 
 
@@ -111,7 +111,8 @@ def _check(cfg: dict) -> None:
     _names(cfg, "patterns", PATTERNS)
     _names(cfg, "objectives", OBJECTIVES)
     require(list(cfg["objectives"][:2]) == list(REQUIRED), "design.objectives",
-            f"must start with {', '.join(REQUIRED)} (the issue's targets), optionally followed by {OBJECTIVES[2]}; "
+            f"must start with {', '.join(REQUIRED)} (the issue's targets), optionally followed by "
+            f"{' and/or '.join(OBJECTIVES[2:])}; "
             f"got {list(cfg['objectives'])}")
     _integer(cfg, "held_out_orientations", 1, "e.g. 16")
     positive(cfg, "design", "deck_thickness_m")

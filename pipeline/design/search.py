@@ -14,7 +14,7 @@ import json
 import multiprocessing
 import time
 import warnings
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from concurrent.futures import Executor, ProcessPoolExecutor
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -46,12 +46,16 @@ from pipeline.rig.geometry import Rig, RigError
 from pipeline.rig.parts import Drone, loaded
 from pipeline.rig.rotation import rotation_rpy
 
-OBJECTIVES = {"worst_case_pct": "maximize", "reference_infeasible_pct": "minimize",
-              "wrench_worst_case_pct": "maximize"}
-"""Objective -> direction: the worst case's feasible % (floor included), the demanding reference's infeasible %,
-and the worst case's feasible % within the rig's own tension limits (2-30 N for D0)."""
+LEAD = "lead_over_seven_pp"
+"""The objective of issue 30's target 1: min over the cases of (feasible % - the seven's best feasible % there)."""
 
-INVALID = {"worst_case_pct": 0.0, "reference_infeasible_pct": 100.0, "wrench_worst_case_pct": 0.0}
+OBJECTIVES = {"worst_case_pct": "maximize", "reference_infeasible_pct": "minimize",
+              "wrench_worst_case_pct": "maximize", LEAD: "maximize"}
+"""Objective -> direction: the worst case's feasible % (floor included), the demanding reference's infeasible %,
+the worst case's feasible % within the rig's own tension limits (2-30 N for D0), and the least lead over the
+per-case best of the seven Table 3.2 designs (pp; :func:`min_lead`, ``Setup.seven_best``)."""
+
+INVALID = {"worst_case_pct": 0.0, "reference_infeasible_pct": 100.0, "wrench_worst_case_pct": 0.0, LEAD: -100.0}
 """Values of a candidate that is not a cable robot (e.g. rank-deficient at home)."""
 
 GROUPS = ("upper", "lower")
@@ -89,6 +93,8 @@ class Setup:
     drone_volume: bool = True                   # False: cables may cross a landed drone (the paper's reading)
     on_deck: Drone | None = None                # workspace.drone_on_deck: the drone in the cases' statics (as
                                                 #   payload_model models it, parts.loaded); None: the platform alone
+    seven_best: tuple[float, ...] | None = None  # per case, the seven's best feasible % on these positions under
+                                                 #   these conditions (:func:`seven_best`): objective LEAD; None: none
 
 
 def suggest(trial: Trial, space: Space) -> Design:
@@ -166,7 +172,29 @@ def evaluate(design: Design, setup: Setup, name: str = "candidate") -> dict[str,
             "wrench_worst_case_pct": shares.worst_wrench, "feasible_pct": shares.feasible_pct,
             "feasible_wrench_pct": shares.feasible_wrench_pct,
             "worst_case_ignoring_drone_pct": min(shares.ignoring_drone_pct),
-            "feasible_ignoring_drone_pct": shares.ignoring_drone_pct}
+            "feasible_ignoring_drone_pct": shares.ignoring_drone_pct,
+            **({LEAD: min_lead(shares.feasible_pct, setup.seven_best)} if setup.seven_best is not None else {})}
+
+
+def min_lead(feasible_pct: Sequence[float], best: Sequence[float]) -> float:
+    """The least lead (pp, rounded to 1e-3) of per-case shares over the per-case best ``best``: min_k (f_k - b_k)."""
+    f, b = np.asarray(feasible_pct, dtype=float), np.asarray(best, dtype=float)
+    if f.shape != b.shape or f.size == 0:
+        raise ValueError(f"min_lead: {f.size} case shares against {b.size} best-of-seven shares")
+    return round(float(np.min(f - b)), 3)
+
+
+def seven_best(setup: Setup, designs: Mapping[str, Design]) -> tuple[float, ...]:
+    """Per case, the best feasible % of ``designs`` (the seven Table 3.2 designs) on ``setup``'s positions and cases
+    under its conditions, as the final comparison scores them (pipeline.design.study.finals, "final_seven"): not
+    refused for what a builder would refuse (``builder=False``), their parts' mass even where the electronics
+    overhang a small deck (``outline=False``), the drone's volume and weight as the setup carries them. A design
+    that is no rig counts 0 % everywhere. Computed once per run; it makes :data:`LEAD` an objective."""
+    plain = replace(setup, builder=False, outline=False, seven_best=None)
+    best = np.zeros(len(setup.cases))
+    for name, d in designs.items():
+        best = np.maximum(best, evaluate(d, plain, name).get("feasible_pct", best))
+    return tuple(float(v) for v in best)
 
 
 def deck_violation(design: Design, setup: Setup) -> str | None:
@@ -339,8 +367,13 @@ def pareto(trials: Sequence[FrozenTrial], names: Sequence[str], feasible_only: b
     return front
 
 
-def finalists(front: Sequence[FrozenTrial], most: int) -> list[FrozenTrial]:
-    """At most ``most`` trials of the front, spread evenly along its first objective (ends included)."""
+def finalists(front: Sequence[FrozenTrial], most: int, names: Sequence[str] = ()) -> list[FrozenTrial]:
+    """At most ``most`` trials of the front: with the :data:`LEAD` objective among ``names`` the ``most`` of
+    largest lead (ties: lower trial number; issue 30's target is that lead), else spread evenly along the first
+    objective (ends included)."""
+    if LEAD in names:
+        k = list(names).index(LEAD)
+        return sorted(front, key=lambda t: (-t.values[k], t.number))[:most]
     ordered = sorted(front, key=lambda t: (t.values[0], t.number))
     if len(ordered) <= most:
         return ordered

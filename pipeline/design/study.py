@@ -70,8 +70,22 @@ def progress(names: list[str], n_trials: int, study: optuna.Study, seconds: floa
     trials = study.get_trials(deepcopy=False)
     done = [t for t in trials if t.state == optuna.trial.TrialState.COMPLETE]
     front = search.pareto(done, names, feasible_only=False)
-    log.info("[design] trials %d/%d, Pareto %d, best worst-case %.2f %%, best reference-infeasible %.2f %%, %.0f s",
-             len(done), n_trials, len(front), max(t.values[0] for t in done), min(t.values[1] for t in done), seconds)
+    lead = (f", best lead over the seven {max(t.values[names.index(search.LEAD)] for t in done):.2f} pp"
+            if search.LEAD in names else "")
+    log.info("[design] trials %d/%d, Pareto %d, best worst-case %.2f %%, best reference-infeasible %.2f %%%s, %.0f s",
+             len(done), n_trials, len(front), max(t.values[0] for t in done), min(t.values[1] for t in done), lead,
+             seconds)
+
+
+def with_lead(setup: search.Setup, paper: dict[str, space.Design], names: list[str]) -> search.Setup:
+    """The search's setup with the seven's per-case best on its grid (search.seven_best, once per run) when the
+    lead over them is an objective (``design.objectives`` has search.LEAD), else ``setup`` unchanged."""
+    if search.LEAD not in names:
+        return setup
+    best = search.seven_best(setup, paper)
+    log.info("[design] best of the seven per case on the search grid (same conditions): %s %%",
+             " ".join(f"{v:.1f}" for v in best))
+    return replace(setup, seven_best=best)
 
 
 def reevaluate(setups: dict[str, search.Setup], jobs: list[tuple[str, str, space.Design]], workers: int

@@ -39,6 +39,7 @@ def test_metrics_and_artifacts(first):
     best = table[table["kind"] == "Table 3.2, same conditions"][["case1_pct", "case2_pct"]].max()
     assert m["targets"]["best_of_seven_per_case_pct"] == pytest.approx(best.tolist())
     for name, f in m["finalists"].items():
+        assert "lead_over_seven_pp" in f["search"]          # the lead objective (conf/design/default.yaml)
         lead = min(f["feasible_pct"][k] - best.iloc[k] for k in range(2))
         assert m["targets"]["lead_pp"][name] == pytest.approx(lead, abs=1e-3)
         assert (run / "design" / f"rig_{name}.png").is_file()
