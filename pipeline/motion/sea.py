@@ -109,15 +109,26 @@ def components(spectrum: WaveSpectrum, ship: Responder, heading: float, n: int, 
 
 
 def realise(comp: Components, t: np.ndarray, chunk: int = 4096) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """x, ẋ, ẍ (len(t), 6) of Σ_i A_ij cos(ω_e,i t + φ_ij), without fade."""
+    """x, ẋ, ẍ (len(t), 6) of Σ_i A_ij cos(ω_e,i t + φ_ij), without fade, in blocks of ``chunk`` samples:
+    e^{iω(t_s + τ)} = e^{iω t_s} e^{iωτ}, the offsets' phasors e^{iωτ} computed once and reused by every block
+    whose offsets t − t_s are the first block's (a uniform grid, to 64 ulp of the largest |t|: a phase error
+    below 64 ε ω_max max|t|), else computed for that block."""
     t = np.asarray(t, dtype=float)
     c = comp.amp * np.exp(1j * comp.phase)
     we = comp.omega_e[:, None]
     coef = np.concatenate([c, 1j * we * c, -(we**2) * c], axis=1)
     out = np.empty((t.size, 18))
+    if t.size == 0:
+        return out[:, :6], out[:, 6:12], out[:, 12:]
+    tau = t[:chunk] - t[0]
+    rotor = np.exp(1j * np.outer(tau, comp.omega_e))
+    atol = 64.0 * np.finfo(float).eps * float(np.max(np.abs(t)))
     for start in range(0, t.size, chunk):
-        block = t[start:start + chunk]
-        out[start:start + chunk] = (np.exp(1j * np.outer(block, comp.omega_e)) @ coef).real
+        offsets = t[start:start + chunk] - t[start]
+        n = offsets.size
+        phasors = rotor[:n] if np.allclose(offsets, tau[:n], rtol=0.0, atol=atol) \
+            else np.exp(1j * np.outer(offsets, comp.omega_e))
+        out[start:start + n] = (phasors @ (np.exp(1j * comp.omega_e * t[start])[:, None] * coef)).real
     return out[:, :6], out[:, 6:12], out[:, 12:]
 
 

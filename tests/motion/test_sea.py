@@ -128,3 +128,19 @@ def test_one_component():
     assert comp.omega.size == 1
     with pytest.raises(ValueError):
         sea.components(_spectrum(), FFG7, MU, 0, 0)
+
+
+@pytest.mark.parametrize("grid", ["uniform", "jittered"])
+def test_block_phasors_equal_the_direct_sum(grid):
+    """realise's reused block phasors against Σ A cos(ω_e t + φ) and its derivatives evaluated directly, on a grid of
+    several blocks (uniform: the phasors reused; jittered: recomputed per block)."""
+    comp = sea.components(_spectrum(), FFG7, MU, 64, 3, scale=SCALE)
+    t = np.arange(9001) * 0.004
+    if grid == "jittered":
+        t = t + np.random.default_rng(0).uniform(0.0, 0.001, t.size)
+    arg = np.outer(t, comp.omega_e)[:, :, None] + comp.phase[None]
+    we = comp.omega_e[:, None]
+    direct = (np.einsum("tnj,nj->tj", np.cos(arg), comp.amp), np.einsum("tnj,nj->tj", -np.sin(arg), comp.amp * we),
+              np.einsum("tnj,nj->tj", -np.cos(arg), comp.amp * we**2))
+    for got, want in zip(sea.realise(comp, t, chunk=1000), direct, strict=True):
+        assert np.max(np.abs(got - want)) <= 1e-12 * np.max(np.abs(want))
