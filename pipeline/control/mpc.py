@@ -252,22 +252,25 @@ class Mpc(TensionController):
         self._xa: np.ndarray | None = None        # the actuator state (lag_model: s, the last commands)
         self._anchor: np.ndarray | None = None
         self._felt: list[tuple[float, np.ndarray]] = []   # (t_k, c + s_k): the model's true tension at each step
-        self._sampled = -np.inf                   # the instant of the last load-cell sample taken in
+        self._sampled = np.full(self.m, -np.inf)  # per cable, the instant of the last load-cell sample taken in
 
-    def correct_actuators(self, t: float, t_sample: float, measured: np.ndarray, gain: float) -> None:
-        """The load cells into the actuator state, a fixed-gain observer: for a sample newer than the last one taken
-        in, s ← s + L (y − τ̂(t_s)) on each cable with a finite reading y, τ̂(t_s) = c + s the model's true tension at
-        the sample's instant t_s (linear between the steps' states; now, at t, the current one), L = ``gain`` in
-        [0, 1] (0: open loop). Before the first step (no actuator state yet) nothing."""
-        if self.act is None or self._xa is None or self._anchor is None or t_sample <= self._sampled:
+    def correct_actuators(self, t: float, t_sample: np.ndarray, measured: np.ndarray, gain: float) -> None:
+        """The load cells into the actuator state, a fixed-gain observer: on each cable whose sample (taken at its
+        t_s, ``t_sample`` (m,)) is newer than the last one taken in on that cable, s ← s + L (y − τ̂(t_s)),
+        τ̂(t_s) = c + s the model's true tension at t_s (linear between the steps' states; now, at t, the current
+        one), L = ``gain`` in [0, 1] (0: open loop). Before the first step (no actuator state yet) nothing."""
+        if self.act is None or self._xa is None or self._anchor is None:
             return
-        self._sampled = t_sample
+        t_sample = np.asarray(t_sample, dtype=float)
+        new = (t_sample > self._sampled) & np.isfinite(measured)
+        if not new.any():
+            return
+        self._sampled = np.where(new, t_sample, self._sampled)
         m = self.m
         ts = np.array([h[0] for h in self._felt] + [t])
         felt = np.vstack([h[1] for h in self._felt] + [self._anchor + self._xa[:m]])
-        pred = np.array([np.interp(t_sample, ts, felt[:, i]) for i in range(m)])
-        ok = np.isfinite(measured)
-        self._xa[:m] += gain * np.where(ok, np.asarray(measured, dtype=float) - pred, 0.0)
+        pred = np.array([np.interp(t_sample[i], ts, felt[:, i]) if new[i] else 0.0 for i in range(m)])
+        self._xa[:m] += gain * np.where(new, np.asarray(measured, dtype=float) - pred, 0.0)
 
     def preview(self, ref: Reference) -> None:
         """Evaluate the reference terms of the model on the control grid t₀ + k T (held after the end) at two

@@ -107,9 +107,7 @@ class RigFeedback:
         xc = xs + (rc[:12] - r[:12]) if self.preview_s > 0 else xs
         if self.loadcell_gain > 0:
             assert isinstance(self.controller, Mpc), "the load-cell correction is the MPC's actuator state's"
-            p = self.params   # the newest load-cell sample that has arrived by t was taken at t_s
-            t_s = np.floor((t - p.latency_ticks * p.tick) * p.sensor_hz + 1e-9) / p.sensor_hz
-            self.controller.correct_actuators(t, t_s, reading.loadcell[0], self.loadcell_gain)
+            self.controller.correct_actuators(t, reading.loadcell_t[0], reading.loadcell[0], self.loadcell_gain)
         tau = self.controller.step(tc, xc, rc)
         self.solve_us.append(float(self.controller.last.solve_us))
         self.ok.append(bool(self.controller.last.ok))

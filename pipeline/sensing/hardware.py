@@ -46,13 +46,15 @@ class Reading:
     """What the rig measures at one tick, per run (R, m): encoder counts; lengths_u, the unstretched cable lengths
     the rig computes from them, L_u0 − reeled_length(counts), with L_u0 the homed lengths; loadcell_lp, the
     low-passed load cells the PID feeds back (N); loadcell, the last sample that arrived per cable (N, NaN until
-    one has). At t = 0 the counts are 0 and no sample has arrived yet (loadcell_lp NaN), L_u0 unknown yet: lengths_u
-    is then the reference's first pose's lengths (the rig starts homed there)."""
+    one has) and loadcell_t the instant it was taken (s, −inf until then; a lost sample leaves both as they were).
+    At t = 0 the counts are 0 and no sample has arrived yet (loadcell_lp NaN), L_u0 unknown yet: lengths_u is then
+    the reference's first pose's lengths (the rig starts homed there)."""
 
     encoder: np.ndarray
     lengths_u: np.ndarray
     loadcell_lp: np.ndarray
     loadcell: np.ndarray
+    loadcell_t: np.ndarray
 
 
 Desired = Callable[[float, np.ndarray, Reading], np.ndarray]
@@ -117,7 +119,8 @@ def run_plant(rig: Rig, model: PlatformModel, dyn: TwinDynamics, params: Sequenc
     L0 = cable_lengths(rig, x0[:3], rotation_rpy(x0[3:6]))[0]
     nothing = np.full((R, c), np.nan)
     tau_d = np.asarray(desired(t[0], np.tile(x0, (R, 1)),
-                               Reading(np.zeros((R, c)), np.tile(L0, (R, 1)), nothing, nothing)), dtype=float)
+                               Reading(np.zeros((R, c)), np.tile(L0, (R, 1)), nothing, nothing,
+                                       np.full((R, c), -np.inf))), dtype=float)
     Lu0 = np.column_stack([cable.unstretched_length(L0, tau_d[r], p.cable.youngs_modulus, p.cable.diameter,
                                                     p.cable.series_compliance) for r, p in enumerate(params)])
     z = np.tile(np.r_[x0, np.zeros(2 * c)][:, None], (1, R))
@@ -152,6 +155,7 @@ def run_plant(rig: Rig, model: PlatformModel, dyn: TwinDynamics, params: Sequenc
     lo, hi = rig.bounds[:, 0][:, None], rig.bounds[:, 1][:, None]
     tau = tau.T                                                                  # (R, m), the tick's tensions
     last = np.full((R, c), np.nan)                       # the last arrived load-cell sample per cable
+    last_t = np.full((R, c), -np.inf)                    # the instant it was taken
     for k in range(K):
         if observe is not None:
             observe(float(t[k]), z[:6].T.copy())
@@ -173,11 +177,12 @@ def run_plant(rig: Rig, model: PlatformModel, dyn: TwinDynamics, params: Sequenc
             samples[rows, due[rows] // sensor_every] = values
             ok = np.isfinite(values)
             last[rows] = np.where(ok, values, last[rows])
+            last_t[rows] = np.where(ok, t[due[rows]][:, None], last_t[rows])
             lp[rows] = np.where(ok, lp[rows] + alpha[rows] * (np.where(ok, values, 0.0) - lp[rows]), lp[rows])
         counts = np.stack([m.encoder_counts(z[12:12 + c, r]) for r, m in enumerate(motors)])
         if k % update_every == 0 and k > 0:
             reeled = np.stack([m.reeled_length(counts[r]) for r, m in enumerate(motors)])
-            reading = Reading(counts, Lu0.T - reeled, lp.copy(), last.copy())
+            reading = Reading(counts, Lu0.T - reeled, lp.copy(), last.copy(), last_t.copy())
             tau_d = np.asarray(desired(t[k], z[:12].T, reading), dtype=float)
             if reset.any():
                 pid.reset(reset)

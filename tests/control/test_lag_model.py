@@ -129,11 +129,20 @@ def test_the_load_cells_correct_the_mpc_tension_state(model):
     y = 0.5 * (felt[1] + felt[2]) + np.linspace(-1.0, 1.0, D0.m)     # τ̂(0.15) + a known error
     y[3] = np.nan
     before = mpc._xa.copy()
-    mpc.correct_actuators(0.3, 0.15, y, 0.4)
+    t_s = np.full(D0.m, 0.15)
+    mpc.correct_actuators(0.3, t_s, y, 0.4)
     want = np.linspace(-1.0, 1.0, D0.m) * 0.4
     want[3] = 0.0
     np.testing.assert_allclose(mpc._xa[:D0.m] - before[:D0.m], want, atol=1e-12)
     np.testing.assert_array_equal(mpc._xa[D0.m:], before[D0.m:])       # the command buffer is untouched
     after = mpc._xa.copy()
-    mpc.correct_actuators(0.3, 0.15, y + 5.0, 0.4)                       # the same sample again: taken in once
+    mpc.correct_actuators(0.3, t_s, y + 5.0, 0.4)                       # the same sample again: taken in once
     np.testing.assert_array_equal(mpc._xa, after)
+    # a later call where only cable 0 has a new sample (taken at 0.25 s) and the others still hold their old one (a
+    # lost packet): only cable 0 moves, by L (y − τ̂(0.25)), τ̂ halfway between the 0.2 s state and now
+    y2 = y + 5.0
+    mpc.correct_actuators(0.3, np.r_[0.25, t_s[1:]], y2, 0.4)
+    tau_hat = 0.5 * (felt[2] + anchor + after[:D0.m])                 # c + s at 0.2 s and now (corrected above)
+    moved = mpc._xa[:D0.m] - after[:D0.m]
+    assert moved[0] == pytest.approx(0.4 * (y2[0] - tau_hat[0]), abs=1e-12)
+    np.testing.assert_array_equal(moved[1:], 0.0)
