@@ -160,8 +160,14 @@ def normalised_errors(fc: Forecaster, y: np.ndarray, n: int) -> np.ndarray:
 
 def calibration(z: np.ndarray) -> np.ndarray:
     """The covariance scale (2, n + 1) from normalised errors z (frames, 2, n + 1): their RMS per angle and horizon
-    (σ × scale is then the RMS error on those frames: normalised errors of RMS 1)."""
-    return np.sqrt(np.nanmean(z * z, axis=0))
+    (σ × scale is then the RMS error on those frames: normalised errors of RMS 1). Where σ = 0 on every frame (no
+    normalised error: the filtered present without measurement noise) the scale is 1: it multiplies a zero σ, and a
+    NaN there would turn the path covariance's whole row NaN."""
+    if z.shape[0] == 0:
+        raise ValueError("calibration: no frame has a forecast path (the calibration record is shorter than the "
+                         "forecast's start-up and horizon)")
+    n = np.sum(np.isfinite(z), axis=0)
+    return np.where(n > 0, np.sqrt(np.nansum(z * z, axis=0) / np.maximum(n, 1)), 1.0)
 
 
 Model = tuple[tuple[np.ndarray, np.ndarray, np.ndarray], np.ndarray]

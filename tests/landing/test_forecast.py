@@ -94,3 +94,11 @@ def test_calibration_undoes_a_wrong_covariance():
     assert scale[:, 1:] == pytest.approx(0.5, rel=0.05)
     z = normalised_errors(_misspecified(a, 4.0, scale), series(2), n)
     assert np.sqrt(np.nanmean(z[:, :, 1:] ** 2, axis=(0, 2))) == pytest.approx([1.0, 1.0], rel=0.05)
+
+
+def test_calibration_keeps_a_zero_sigma_horizon_at_scale_one():
+    """A horizon whose σ is 0 on every frame has no normalised error (NaN): its scale is 1, the others the RMS."""
+    z = np.array([[[np.nan, 1.0, 3.0], [np.nan, 2.0, 0.0]], [[np.nan, 1.0, 1.0], [np.nan, 2.0, 0.0]]])
+    np.testing.assert_allclose(calibration(z), [[1.0, 1.0, np.sqrt(5.0)], [1.0, 2.0, 0.0]])
+    with pytest.raises(ValueError, match="no frame"):
+        calibration(np.empty((0, 2, 3)))
