@@ -14,7 +14,8 @@ State x = [τ_s, τ̇_s, b, d, τ_{k−1}, …, τ_{k−L}] (L = the radio laten
     τ_{k−1} ← τ_s,k + d_k, τ_{k−j−1} ← τ_{k−j}               (delayed-state shift register, no noise)
 
 σ_a = k r T_s ΔV / (J V_s) (:func:`motor_accel_std`) for a typical command change ΔV, and per tick, from the
-commands the rig itself sent, the acceleration the motor model gives them (:class:`CommandAccel`; a voltage step
+commands the rig itself sent (the PID and feed-forward voltages, before the drivers' dead band and saturation),
+the acceleration the linear no-load motor model gives them (:class:`CommandAccel`; a voltage step
 ΔV accelerates the winch by T_s ΔV / (J V_s), decaying with the motor time constant τ_m), so that
 
     Var w_a,k = σ_a² + (β a_k)²,   a_k = k r (T_s / (J V_s)) (V_k−1 − V̄_k−1),   V̄ the command low-passed with τ_m,
@@ -90,7 +91,8 @@ def motor_accel_std(motor: GearMotor, k: np.ndarray, volts: float) -> np.ndarray
 
 
 class CommandAccel:
-    """a_k = g (V_k−1 − V̄_k−1): the tension acceleration (N/s²) the motor model gives the commands sent so far, with
+    """a_k = g (V_k−1 − V̄_k−1): the tension acceleration (N/s²) the linear no-load motor model gives the commands sent
+    so far (before the dead band and saturation: below the dead band it overstates what the winch does), with
     V̄_k = e^(−Δt/τ_m) V̄_k−1 + (1 − e^(−Δt/τ_m)) V_k−1 (V̄_0 = V_0) and g = k r T_s / (J V_s)
     (:func:`motor_accel_std` of 1 V): after a step ΔV, a = g ΔV e^(−t/τ_m), the no-load winch's k r ω̇.
     ``gain`` and ``time_constant`` broadcast against the commands (e.g. (R, m) and (R, 1))."""

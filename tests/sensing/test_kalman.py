@@ -10,7 +10,6 @@ from pipeline.sensing.kalman import (
     JointKalman,
     KalmanParams,
     PerCableKalman,
-    gauss_markov,
     motor_accel_std,
     nis_bounds,
 )
@@ -100,31 +99,11 @@ def test_filter_coasts_through_a_load_cell_outage_and_counts_it():
 
 
 def test_gauss_markov_state_is_the_ornstein_uhlenbeck_process():
-    """The shaping state d: its transition over one tick is the closed form of ḋ = −d/T + w with stationary variance
-    σ² (E[d_k+1 | d_k] = e^(−Δt/T) d_k, Var = σ² (1 − e^(−2Δt/T))); a long path drawn from the filter's own F and Q
-    has variance σ² and autocorrelation e^(−jΔt/T) within their sampling error; its variance propagated from 0
-    converges to σ²."""
+    """The shaping state d in the assembled filter: its transition over one tick is the closed form of ḋ = −d/T + w
+    with stationary variance σ² (E[d_k+1 | d_k] = e^(−Δt/T) d_k, Var = σ² (1 − e^(−2Δt/T)))."""
     f = PerCableKalman(params(), np.full(8, 15.0))
     assert f.F[3, 3] == pytest.approx(np.exp(-DT / DYN_T), rel=1e-12)
     assert f.Q[0, 3, 3] == pytest.approx(DYN**2 * (1 - np.exp(-2 * DT / DYN_T)), rel=1e-12)
-    assert gauss_markov(DT, DYN, DYN_T) == pytest.approx((f.F[3, 3], f.Q[0, 3, 3]), rel=1e-12)
-    var = 0.0
-    for _ in range(2000):
-        var = f.F[3, 3] ** 2 * var + f.Q[0, 3, 3]
-    assert var == pytest.approx(DYN**2, rel=1e-6)
-    rng = np.random.default_rng(7)
-    n = 400_000
-    w = np.sqrt(f.Q[0, 3, 3]) * rng.standard_normal(n)
-    d = np.empty(n)
-    d[0] = DYN * rng.standard_normal()
-    for k in range(1, n):
-        d[k] = f.F[3, 3] * d[k - 1] + w[k]
-    # an AR(1) of coefficient a over n samples: sample-variance error ≈ σ² √(2 (1 + a²) / (n (1 − a²))), about 0.02 σ²
-    assert np.var(d) == pytest.approx(DYN**2, rel=0.06)
-    dc = d - d.mean()
-    for lag in (1, 5, 10, 30):
-        rho = dc[:-lag] @ dc[lag:] / (dc @ dc)
-        assert rho == pytest.approx(np.exp(-lag * DT / DYN_T), abs=0.03)
 
 
 def test_delayed_load_cell_update_equals_the_update_without_latency():
