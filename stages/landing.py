@@ -1,11 +1,12 @@
 """Landing stage (issue 29): a drone watches the moving deck with its camera, waits for a quiet moment and lands.
 
 The deck is the ship reference (trajectory=perry_ss6_bem) tracked by the rig under the configured controller on
-the plant (landing.plant); the drone hovers above the pad, its camera frames run through the camera stage's
-estimator; each policy of landing.policies picks the descent; the feet meet the deck, the drone rides the platform
-unannounced; the verdict uses the full-scale limits scaled by the trajectory's scale factors. Monte Carlo over
-landing.landings seas (pipeline/landing/). Writes landings.parquet (one row per landing and policy), the forecast
-comparison, the timeline, success-vs-wait and touchdown-attitude figures and landing.mcap.
+the plant (landing.plant: ideal | twin, the sensors group's hardware twin fed plant.state_source); the drone hovers
+above the pad, its camera frames run through the camera stage's estimator; each policy of landing.policies picks
+the descent; the feet meet the deck, the drone rides the platform unannounced; the verdict uses the full-scale
+limits scaled by the trajectory's scale factors. Monte Carlo over landing.landings seas (pipeline/landing/). Writes
+landings.parquet (one row per landing and policy), the forecast comparison, the timeline, success-vs-wait and
+touchdown-attitude figures and landing.mcap.
 """
 from __future__ import annotations
 
@@ -16,7 +17,7 @@ import numpy as np
 import pandas as pd
 
 from pipeline.engine.runner import StageContext, stage
-from pipeline.landing import figures, montecarlo, scene
+from pipeline.landing import figures, montecarlo, scene, twin
 from pipeline.landing.setup import build, check_view
 from pipeline.motion.params import generate
 
@@ -47,13 +48,18 @@ def _ship_model(ctx: StageContext, params: dict) -> tuple[Any, tuple[np.ndarray,
 
 
 @stage("landing", reads=("landing", "trajectory", "ship", "rig", "controller", "camera"),
-       needs_if={"hydro": "trajectory.kind=ship_bem"}, on_request=True)
+       needs_if={"hydro": "trajectory.kind=ship_bem", "calibration": "landing.plant=twin"},
+       reads_if={"sensors": "landing.plant=twin", "plant.state_source": "landing.plant=twin",
+                 "plant.mocap": "landing.plant=twin"}, on_request=True)
 def run(ctx: StageContext) -> dict:
     start = time.perf_counter()
     L, rig = ctx.cfg.landing, ctx.cfg.rig
     params, camera = _plain(ctx.cfg.trajectory), _plain(ctx.cfg.camera)
     hydro, spectral = _ship_model(ctx, params)
-    setup = build(L, rig, ctx.cfg.controller, params, camera, hydro, spectral)
+    tw = None if L.plant != "twin" else twin.spec(    # its rates and the rig were checked: Landing.check_twin
+        ctx.cfg.sensors.as_dict(), ctx.cfg.plain["rig"]["cable"], ctx.metrics("calibration"),
+        ctx.input("calibration") / "metrics.json", ctx.cfg.plant.state_source, ctx.cfg.plant.mocap, L.twin_update_hz)
+    setup = build(L, rig, ctx.cfg.controller, params, camera, hydro, spectral, tw)
     check_view(setup.camera, L, camera["focal_angles_deg"], float(3.0 * np.sqrt(0.5 * np.sum(spectral[0][:, 0] ** 2))))
     seeds = [L.seed + i for i in range(min(L.forecast.compare_seas, L.landings))]
     compare = montecarlo.compare_forecasts(setup, seeds, L.processes)
@@ -87,5 +93,7 @@ def run(ctx: StageContext) -> dict:
                        "vz_m_s": lim.vz, "lateral_m": lim.lateral,
                        "translation_scale": float(params["ship"]["translation_scale"]),
                        "rotation_scale": float(params["ship"]["rotation_scale"])},
-            "plant": L.plant, "payload": L.payload, "trajectory": params["name"], "controller": ctx.cfg.controller.name,
+            "plant": L.plant, **({"twin": {"sensors": ctx.cfg.sensors.name, "update_hz": L.twin_update_hz,
+                                           "state_source": ctx.cfg.plant.state_source}} if setup.twin else {}),
+            "payload": L.payload, "trajectory": params["name"], "controller": ctx.cfg.controller.name,
             "seeds": [L.seed, L.seed + L.landings - 1], "mcap_policy": shown, "seconds": time.perf_counter() - start}

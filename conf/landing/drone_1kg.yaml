@@ -21,7 +21,10 @@ drone:                  # the seed gives only the mass; the rest is ASSUMED for 
 policies: [immediate, threshold, predictive, oracle]
 landings: 50            # landings per policy, one per sea: sea seeds seed .. seed + 49 (trajectory.seed replaced)
 seed: 0
-plant: ideal            # the rig's plant: the rigid-body model the controller was designed on
+plant: ideal            # the rig's plant: the rigid-body model the controller was designed on; twin: the sensors
+                        #   group's hardware twin (sensors=paper_hardware: the identified one), the controller fed
+                        #   plant.state_source (encoder | mocap | truth), the drone's impact and body on the twin
+twin_update_hz: 10.0    # plant twin: desired tensions sent at the seed's faster tested rate (§4.2.4: 1 and 10 Hz)
 estimator: paper        # the seed's Chapter 5 estimator (camera.fallback below camera.small_tilt_deg), as the camera stage
 pnp: sqpnp              # the PnP alternative run on the same frames, its error measured beside (metrics estimation.*)
 after_s: 1.0            # simulated after touchdown: peak tension, QP failures, platform error with the drone on deck

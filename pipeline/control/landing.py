@@ -21,8 +21,9 @@ POLICIES = ("immediate", "threshold", "predictive", "oracle")
 FORECASTS = ("auto", "ar", "spectral")
 """predictive's forecaster: an AR model fitted online, a Kalman predictor on the ship's spectral model, or the one
 of the two with the smaller measured forecast error (auto)."""
-PLANTS = ("ideal",)
-"""The plant the rig is simulated on in the drone-landing experiment (a twin plant can be added here)."""
+PLANTS = ("ideal", "twin")
+"""The plant the rig is simulated on in the drone-landing experiment: the rigid-body model, or the identified hardware
+twin of the ``sensors`` group (pipeline/landing/twin.py)."""
 ESTIMATORS = ("paper", "fitEllipse", "fitEllipseDirect", "ippe", "sqpnp")
 """pipeline.vision.methods.METHODS (kept here as names: this module imports no OpenCV)."""
 PNP = ("ippe", "sqpnp", "none")
@@ -129,7 +130,8 @@ class Landing:
     policies: list[str] = MISSING      # immediate | threshold | predictive | oracle
     landings: int = MISSING            # landings per policy: one per sea, seeds seed .. seed + landings - 1
     seed: int = MISSING                # the first sea seed (replaces trajectory.seed); landing i uses seed + i
-    plant: str = MISSING               # the plant the rig runs on: ideal
+    plant: str = MISSING               # the plant the rig runs on: ideal | twin (the sensors group's hardware twin)
+    twin_update_hz: float = MISSING    # plant twin: the desired-tension interface rate (must divide sensors.loop_hz)
     estimator: str = MISSING           # the camera estimator (pipeline.vision.methods); camera.fallback at small tilt
     pnp: str = MISSING                 # PnP run on the same frames beside it, its error measured: ippe | sqpnp | none
     after_s: float = MISSING           # simulated time after touchdown (tension and platform-error checks)
@@ -164,10 +166,6 @@ class Landing:
             require(p in POLICIES, "landing.policies", f"unknown policy {p!r}; choose from {', '.join(POLICIES)}")
         require(len(self.policies) > 0 and len(set(self.policies)) == len(self.policies), "landing.policies",
                 f"must list distinct policies, got {list(self.policies)}")
-        require(self.plant != "twin", "landing.plant",
-                "twin is not available for the landing yet: the twin (pipeline.sensing.hardware.run_plant) starts "
-                "homed at rest and carries a landing only as a point mass m(t), not the rigid drone's impact state; "
-                "use ideal")
         require(self.plant in PLANTS, "landing.plant", f"must be one of {', '.join(PLANTS)}; got {self.plant!r}")
         require(self.estimator in ESTIMATORS, "landing.estimator",
                 f"must be one of {', '.join(ESTIMATORS)}; got {self.estimator!r}")
@@ -184,7 +182,7 @@ class Landing:
             v = _get(d, key)
             require(isinstance(v, int) and not isinstance(v, bool) and v >= 0, f"landing.{key}",
                     f"must be an integer >= 0, got {v!r}")
-        positive(d, GROUP, "after_s", "hover.max_wait_s", "hover.altitude_m", "hover.noise_time_s",
+        positive(d, GROUP, "after_s", "twin_update_hz", "hover.max_wait_s", "hover.altitude_m", "hover.noise_time_s",
                  "hover.known_position_std_m", "hover.known_velocity_std_m_s",
                  "markers.circle_diameter_m", "markers.marker_diameter_m", "descent.time_s", "descent.flare_m",
                  "descent.touchdown_speed_m_s", "gear.stiffness_n_m",
@@ -208,6 +206,26 @@ class Landing:
                 "landing.descent.touchdown_speed_m_s",
                 f"the cubic descent of {dh:g} m in {self.descent.time_s} s overshoots below the flare height unless "
                 f"touchdown_speed_m_s <= 3 x {dh:g} m / time = {3 * dh / self.descent.time_s:.3g}")
+
+    def check_twin(self, sensors: Any, rig: Rig, plant: Any) -> None:
+        """landing.plant=twin across groups (before any stage): the rig has the seed's load cells, the twin's PID
+        feeds back the low-passed load cell (the loop run_plant simulates), the interface rate and, with
+        plant.state_source=mocap, the motion capture's frame rate divide the twin's loop rate, and the payload is
+        the rigid drone (the twin carries its impact and body)."""
+        sensors.check_rig(rig, "landing.plant: twin", "use landing.plant=ideal or a cube-family rig (rig=d0 ...)")
+        require(sensors.feedback == "loadcell", "sensors.feedback",
+                f"landing.plant=twin runs the twin's PID on the low-passed load cell (pipeline.sensing.hardware."
+                f"run_plant: feedback loadcell); got {sensors.feedback!r}")
+        require(self.payload == "rigid", "landing.payload",
+                f"landing.plant=twin carries the drone as the rigid payload (its impact, its body); got "
+                f"{self.payload!r}")
+        rates = [("landing.twin_update_hz", self.twin_update_hz)]
+        rates += [("plant.mocap.rate_hz", plant.mocap.rate_hz)] if plant.state_source == "mocap" else []
+        for key, r in rates:
+            n = sensors.loop_hz / r
+            require(round(n) >= 1 and abs(n - round(n)) < 1e-9, key,
+                    f"{r:g} Hz does not divide the twin's loop rate sensors.loop_hz = {sensors.loop_hz:g} Hz (e.g. 1, "
+                    f"10, {sensors.loop_hz:g})")
 
     def drone_body(self) -> Any:
         """The drone as pipeline.rig.parts.Drone (checked: ConfigError naming the landing.drone key)."""

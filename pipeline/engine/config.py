@@ -93,6 +93,11 @@ def validate(cfg: DictConfig) -> None:
 
         built["plant"].check_twin(built["sensors"], build(cast(dict[str, Any], OmegaConf.to_container(cfg.rig,
                                                                                                        resolve=True))))
+    if "landing" in built and built["landing"].plant == "twin" and {"sensors", "plant", "rig"} <= set(built):
+        from pipeline.rig.config import build
+
+        built["landing"].check_twin(built["sensors"], build(cast(dict[str, Any], OmegaConf.to_container(
+            cfg.rig, resolve=True))), built["plant"])
     if "rig" in cfg and "landing" in cfg:   # across groups: a parts-model deck must hold the rigid drone
         from pipeline.rig.parts import deck_violation
 

@@ -15,6 +15,12 @@ carrying the drone (the loaded rig, unannounced: the controller's model is not t
 ``after_s`` from the plastic-impact state. Verdict: |roll|, |pitch|, |v_z,rel|, lateral offset within the scaled
 limits and every control step's QP solved (the tensions then stay within their limits; a failed QP holds the last
 feasible tensions, so a failure is where the limits would have been left).
+
+``landing.plant: twin`` (pipeline/landing/twin.py): the tracking is the identified hardware twin's, its platform
+states interpolated onto the plant grid (the twin ticks at 1/sensors.loop_hz); the touchdown re-runs the twin with
+the drone's plastic impact and body on it; the tension check is then on the twin's TRUE tensions after the impact
+(within [rig.tension_min, rig.tension_max]) besides every controller update's QP. The failures' re-run with the
+tracking replaced by truth carries the drone on the ideal plant (the twin cannot start from the reference's state).
 """
 from __future__ import annotations
 
@@ -32,6 +38,7 @@ from pipeline.landing.chance import Limits, Prediction, predict, sample_paths, s
 from pipeline.landing.contact import Contact, descent_height, first_contact, gear_impact, plastic_jump, top_centre
 from pipeline.landing.forecast import Forecaster, normalised_errors
 from pipeline.landing.hover import GaussMarkov, hover_error
+from pipeline.landing.twin import TwinRig, TwinSpec
 from pipeline.motion.params import from_params
 from pipeline.rig.kinematics import wrap_angle
 from pipeline.rig.rotation import rotation_rpy
@@ -82,6 +89,7 @@ class Setup:
     forecast: str
     t_end: float
     scale: np.ndarray | None = None     # the forecast covariance's calibration (Forecaster.path), once measured
+    twin: TwinSpec | None = None        # landing.plant twin: the hardware twin the rig runs on (None: ideal)
 
     @property
     def frames(self) -> int:
@@ -103,6 +111,7 @@ class Worker:
         self.loaded = s.landing.active(s.rig).loaded or s.rig     # type: ignore[union-attr]
         self.loaded_plant = Plant(PlatformModel(self.loaded), dt)
         self.controller = make_controller(s.controller, s.rig, model)
+        self.twin = TwinRig(s.twin, s.rig, self.loaded, model, s.controller) if s.twin is not None else None
         self.feet = np.asarray(s.landing.drone_body().feet_m, float)
         self.ship = None
         self._ref: tuple[int, Reference] | None = None
@@ -143,6 +152,7 @@ class Deck_:
     ref: Reference
     tau: np.ndarray        # tensions at the plant grid (N, m) while tracking (NaN for the reference)
     seed: int
+    twin: bool = False     # tracked on the hardware twin (the touchdown re-runs it)
 
 
 def sea_deck(w: Worker, seed: int, truth_tracking: bool = False) -> Deck_:
@@ -151,6 +161,8 @@ def sea_deck(w: Worker, seed: int, truth_tracking: bool = False) -> Deck_:
     ref = w.reference(seed)
     if truth_tracking:
         x, tau = np.hstack([ref.pose, ref.vel]), np.full((len(ref.t), s.rig.m), np.nan)
+    elif w.twin is not None:
+        x, tau, _ = w.twin.deck(ref, seed)
     else:
         sim = simulate(w.plant, w.controller, ref)
         if not sim.completed:
@@ -161,7 +173,8 @@ def sea_deck(w: Worker, seed: int, truth_tracking: bool = False) -> Deck_:
     centre, normal = top_centre(x[:, :6], s.top)
     h = s.landing.hover
     hover = hover_error(np.random.default_rng([seed, 1]), ref.t, h.noise_m, h.noise_time_s)
-    return Deck_(ref.t, x, centre, normal, hover[..., 1], hover, ref, tau, seed)
+    return Deck_(ref.t, x, centre, normal, hover[..., 1], hover, ref, tau, seed,
+                 twin=w.twin is not None and not truth_tracking)
 
 
 class Stream:
@@ -279,17 +292,27 @@ def touchdown(w: Worker, d: Deck_, policy: str, k: int | None, t_k: float) -> Ou
     v_c = (d.centre[j] - d.centre[j - 1]) / (d.t[j] - d.t[j - 1])
     hd = descent_height(np.array([c.t - t_k]), L.hover.altitude_m, dsc.time_s, dsc.touchdown_speed_m_s,
                         dsc.flare_m)[1][0]
-    x0 = plastic_jump(d.x[j], s.rig, w.loaded, v_c + np.array([0.0, 0.0, hd]))
+    v_drone = v_c + np.array([0.0, 0.0, hd])
     n = int(round(L.after_s / w.plant.dt)) + 1
     r = d.ref
-    post = simulate(w.loaded_plant, w.controller,
-                    Reference(r.t[j:j + n], r.pose[j:j + n], r.vel[j:j + n], r.acc[j:j + n]), None, x0)
+    outside = False
+    if d.twin:
+        assert w.twin is not None
+        after = w.twin.after(Reference(r.t[:j + n], r.pose[:j + n], r.vel[:j + n], r.acc[:j + n]), d.seed,
+                             float(d.t[j]), lambda x: plastic_jump(x, s.rig, w.loaded, v_drone))
+        post, ref_pose, out.qp_failures = after.post, after.ref_pose, after.qp_failures
+        outside = bool((post.tau < s.rig.tension_min).any() or (post.tau > s.rig.tension_max).any())
+    else:
+        x0 = plastic_jump(d.x[j], s.rig, w.loaded, v_drone)
+        post = simulate(w.loaded_plant, w.controller,
+                        Reference(r.t[j:j + n], r.pose[j:j + n], r.vel[j:j + n], r.acc[j:j + n]), None, x0)
+        ref_pose = r.pose[j:j + len(post.t)]
+        out.qp_failures = int((~post.ok).sum())
     out.post = post
     out.peak_tension, out.min_tension = float(post.tau.max()), float(post.tau.min())
-    out.qp_failures = int((~post.ok).sum())
-    out.platform_err_deg = float(np.degrees(np.abs(wrap_angle(post.x[:, 3:5] - r.pose[j:j + len(post.t), 3:5])).max()))
+    out.platform_err_deg = float(np.degrees(np.abs(wrap_angle(post.x[:, 3:5] - ref_pose[:, 3:5])).max()))
     failed = lim.failed(out.roll, out.pitch, out.vz_rel, out.lateral)
-    if out.qp_failures or not post.completed:
+    if out.qp_failures or not post.completed or outside:
         failed.append("tension")
     out.failed = tuple(failed)
     return out

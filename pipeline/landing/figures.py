@@ -40,9 +40,10 @@ def timeline(detail: dict[str, Any], limits: Any, home_rpy: np.ndarray, title: s
     tau = detail["tau"]
     ax[2].plot(t, tau, lw=0.6)
     for o in detail["outcomes"].values():
-        if o["post"] is not None:
-            ax[2].plot(o["post"][0][:-1], o["post"][2][np.minimum(np.arange(len(o["post"][0]) - 1) // 10,
-                                                                  len(o["post"][2]) - 1)], "k", lw=0.4, alpha=0.5)
+        if o["post"] is not None:      # (t, x, tau at the steps idx): each step's tensions held to the next
+            pt, _, ptau, pidx = o["post"]
+            held = np.clip(np.searchsorted(pidx, np.arange(len(pt) - 1), side="right") - 1, 0, len(ptau) - 1)
+            ax[2].plot(pt[:-1], ptau[held], "k", lw=0.4, alpha=0.5)
     ax[2].set_ylabel("cable tension (N)")
     ax[2].set_xlabel("t (s)")
     lo = detail["frames_t"][0] - 1.0 if len(detail["frames_t"]) else t[0]

@@ -47,7 +47,8 @@ def _sea(args: tuple[int, bool, frozenset[int]]) -> dict[str, Any]:
                          "true": stream.true_rpy, "images": stream.images, "views": stream.views,
                          "outcomes": {p: {"t_decide": o.t_decide, "t_contact": o.t_contact, "forecast": o.forecast,
                                           "success": o.success,
-                                          "post": None if o.post is None else (o.post.t, o.post.x, o.post.tau)}
+                                          "post": None if o.post is None else (o.post.t, o.post.x, o.post.tau,
+                                                                                o.post.idx)}
                                       for p, o in outs.items()}}
     return res
 

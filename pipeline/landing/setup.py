@@ -13,6 +13,7 @@ from pipeline.control.landing import Landing
 from pipeline.errors import ConfigError, require
 from pipeline.landing.chance import scaled_limits
 from pipeline.landing.experiment import CONTACT_MARGIN_S, CameraSetup, Setup
+from pipeline.landing.twin import TwinSpec
 from pipeline.vision.camera import camera_from_fov
 from pipeline.vision.deck import deck_from_diameter
 from pipeline.vision.render import Look
@@ -46,8 +47,10 @@ def check_view(cam: CameraSetup, L: Landing, fov_deg: list[float], max_tilt: flo
 
 
 def build(L: Landing, rig: Any, controller: Any, trajectory: dict, camera: Mapping[str, Any],
-          hydro: tuple[Path, float, np.ndarray] | None, spectral: tuple[np.ndarray, np.ndarray]) -> Setup:
-    """The Setup (forecast kind still the configured one; ``auto`` is resolved by the stage after comparing)."""
+          hydro: tuple[Path, float, np.ndarray] | None, spectral: tuple[np.ndarray, np.ndarray],
+          twin: TwinSpec | None = None) -> Setup:
+    """The Setup (forecast kind still the configured one; ``auto`` is resolved by the stage after comparing);
+    ``twin``: landing.plant=twin's hardware twin."""
     require(trajectory["kind"] in ("ship", "ship_bem"), "trajectory",
             f"the landing stage needs a ship trajectory (perry_ss6_bem, perry_ss6_paper, perry_ss6); got kind "
             f"{trajectory['kind']!r}")
@@ -66,4 +69,4 @@ def build(L: Landing, rig: Any, controller: Any, trajectory: dict, camera: Mappi
     ship = trajectory["ship"]
     limits = scaled_limits(L.full_scale, float(ship["translation_scale"]), float(ship["rotation_scale"]))
     model = "spectral" if L.forecast.model == "auto" else L.forecast.model
-    return Setup(rig, controller, L, trajectory, hydro, cam, limits, spectral, model, t_end)
+    return Setup(rig, controller, L, trajectory, hydro, cam, limits, spectral, model, t_end, twin=twin)

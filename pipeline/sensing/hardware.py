@@ -17,6 +17,12 @@ Per control tick (1/``loop_hz``), every run r in lockstep:
 4. the continuous plant (dynamics.py, compiled) advances one tick with the voltages held.
 
 The encoders are read every tick (motor.encoder_counts). Every draw comes from the run's own generator.
+
+A ``payload`` (:class:`Payload`, e.g. the drone-landing experiment's rigid drone) lands at the first tick at or after
+its time: there the platform's state is mapped by its impact (the plastic impact's velocity jump, the pose kept), the
+tensions are re-evaluated on the jumped state, and from that tick on the plant is the tick compiled on the platform
+carrying it (its mass, CoM and inertia). The controller is not told: it sees the landing only through the rig's
+measurements.
 """
 from __future__ import annotations
 
@@ -55,6 +61,18 @@ class Reading:
     loadcell: np.ndarray
 
 
+@dataclass(frozen=True)
+class Payload:
+    """A rigid body that lands on the platform at ``t`` and stays: from the first tick at or after ``t`` the twin runs
+    on ``dyn`` (TwinDynamics compiled on the rig carrying it, same cables), of mass ``mass``, its platform state first
+    mapped by ``impact`` ((12,) -> (12,), per run)."""
+
+    t: float
+    dyn: TwinDynamics
+    mass: float
+    impact: Callable[[np.ndarray], np.ndarray]
+
+
 Desired = Callable[[float, np.ndarray, Reading], np.ndarray]
 """desired(t, x (R, 12) true state, reading) -> desired tensions (R, m) (N), called at t = 0 and at every update
 instant."""
@@ -68,7 +86,8 @@ class PlantRun:
     """R runs over K ticks: t (K,); true tension, desired (R, K, m); pose (R, K, 6) absolute; pose_ref (K, 6);
     volts (R, K, m) at the motors; bus (R, K) supply voltage; encoder counts (R, K, m); load-cell samples
     (R, S, m) in N at sample_t (S,) (NaN: lost, or still in flight at the end); completed (R,) False if the state left
-    the frame or became non-finite (then frozen from that tick on)."""
+    the frame or became non-finite (then frozen from that tick on); velocity (R, K, 6) the platform's Euler-rate
+state; landed the tick at which a payload landed (-1: none)."""
 
     t: np.ndarray
     tension: np.ndarray
@@ -81,6 +100,8 @@ class PlantRun:
     samples: np.ndarray
     sample_t: np.ndarray
     completed: np.ndarray
+    velocity: np.ndarray | None = None
+    landed: int = -1
 
 
 def pid_gains_at(fk: ElasticFk, p: TwinParams, x0: np.ndarray, Lu: np.ndarray) -> PidGains:
@@ -93,11 +114,13 @@ def pid_gains_at(fk: ElasticFk, p: TwinParams, x0: np.ndarray, Lu: np.ndarray) -
 def run_plant(rig: Rig, model: PlatformModel, dyn: TwinDynamics, params: Sequence[TwinParams],
               loadcells: Sequence[LoadCellArray], desired: Desired, t_ref: np.ndarray, ref: np.ndarray,
               rngs: Sequence[np.random.Generator], mass: Callable[[float], float] | None = None,
-              observe: Callable[[float, np.ndarray], None] | None = None) -> PlantRun:
+              observe: Callable[[float, np.ndarray], None] | None = None,
+              payload: Payload | None = None) -> PlantRun:
     """Run R = len(params) twins of the seed's loop along ``ref`` (N, 18) = [q_d, q̇_d, q̈_d] (absolute) at t_ref.
     ``mass(t)``: the platform's mass during the tick starting at t (e.g. with a landed drone; default rig.mass).
     ``observe(t, pose)``: called at every tick, before that tick's update, with the true poses (R, 6) (a sensor
-    outside the twin samples them, e.g. motion capture: pipeline/control/mocap.py)."""
+    outside the twin samples them, e.g. motion capture: pipeline/control/mocap.py). ``payload``: a rigid body landing
+(module docstring; ``mass`` is then ignored from its tick on)."""
     R, c = len(params), rig.m
     p0 = params[0]
     for name in SHARED:
@@ -145,14 +168,19 @@ def run_plant(rig: Rig, model: PlatformModel, dyn: TwinDynamics, params: Sequenc
     samples = np.full((R, n_samples, c), np.nan)
     sampled = np.full((R, n_samples, c), np.nan)        # as sent; samples[r, s] once it has arrived
     out = {name: np.empty((R, K, c)) for name in ("tension", "desired", "volts", "encoder")}
-    pose, bus_rec = np.empty((R, K, 6)), np.empty((R, K))
+    pose, vel, bus_rec = np.empty((R, K, 6)), np.empty((R, K, 6)), np.empty((R, K))
     bus = np.array([m.supply_voltage for m in motors])
     alive = np.ones(R, dtype=bool)
     d = p0.dropouts
     lo, hi = rig.bounds[:, 0][:, None], rig.bounds[:, 1][:, None]
     tau = tau.T                                                                  # (R, m), the tick's tensions
     last = np.full((R, c), np.nan)                       # the last arrived load-cell sample per cable
+    landed = -1
     for k in range(K):
+        if payload is not None and landed < 0 and t[k] >= payload.t - 1e-12:
+            landed, dyn = k, payload.dyn
+            z[:12] = np.column_stack([payload.impact(z[:12, r]) for r in range(R)])
+            tau = np.where(alive[:, None], dyn.tension(z, Lu0, theta).reshape(c, R).T, tau)
         if observe is not None:
             observe(float(t[k]), z[:6].T.copy())
         if k % sensor_every == 0:
@@ -185,17 +213,18 @@ def run_plant(rig: Rig, model: PlatformModel, dyn: TwinDynamics, params: Sequenc
         volts = np.stack([m.effective_voltage(command[r], bus[r]) for r, m in enumerate(motors)])
         out["tension"][:, k], out["desired"][:, k], out["volts"][:, k] = tau, tau_d, volts
         out["encoder"][:, k] = counts
-        pose[:, k], bus_rec[:, k] = z[:6].T, bus
+        pose[:, k], vel[:, k], bus_rec[:, k] = z[:6].T, z[6:12].T, bus
         if k == K - 1:
             break
-        z_new, tau_new = dyn.step(z, volts.T, Lu0, rig.mass if mass is None else mass(float(t[k])), theta)
+        m_k = payload.mass if landed >= 0 else rig.mass if mass is None else mass(float(t[k]))  # type: ignore[union-attr]
+        z_new, tau_new = dyn.step(z, volts.T, Lu0, m_k, theta)
         bus = np.array([m.bus_voltage(command[r], volts[r], z_new[12 + c:, r]) for r, m in enumerate(motors)])
         alive &= np.all(np.isfinite(z_new), axis=0) & np.all((z_new[:3] > lo) & (z_new[:3] < hi), axis=0)
         z = np.where(alive, z_new, z)
         tau = np.where(alive[:, None], tau_new.T, tau)
     return PlantRun(t=t, tension=out["tension"], desired=out["desired"], pose=pose, pose_ref=R_ref[:, :6],
                     volts=out["volts"], bus=bus_rec, encoder=out["encoder"], samples=samples,
-                    sample_t=t[::sensor_every][:n_samples], completed=alive)
+                    sample_t=t[::sensor_every][:n_samples], completed=alive, velocity=vel, landed=landed)
 
 
 def seed_test(rig: Rig, model: PlatformModel, dyn: TwinDynamics, params: Sequence[TwinParams], loadcells: LoadCellArray,

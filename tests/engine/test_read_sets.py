@@ -117,6 +117,18 @@ def test_on_plant_twin_the_control_stage_reads_the_sensors_and_needs_the_calibra
     assert {name for name in before if before[name] != after[name]} == expected
 
 
+@pytest.mark.parametrize("override, expected", [
+    ("sensors.seed=3", {"fusion", "identify", "landing"}),
+    ("calibration.outlier_z=3.0", {"calibration", "fusion", "identify", "landing"}),
+    ("plant.state_source=mocap", {"control", "bound", "landing"}),
+    ("plant.mocap.latency_s=0.02", {"control", "bound", "landing"}),
+    ("plant.step_amplitude_n=5", {"control", "bound"}),          # the control stage's comparison only
+])
+def test_on_a_twin_landing_the_landing_stage_reads_the_sensors_and_the_state_source(override, expected):
+    before, after = keys("landing.plant=twin"), keys("landing.plant=twin", override)
+    assert {name for name in before if before[name] != after[name]} == expected
+
+
 def test_every_key_keys_some_stage_unless_it_is_a_setting():
     """No config key is invisible to the cache: changing any leaf of the default config changes some stage's key,
     except the ``setting()`` fields (threads, chunk, processes)."""

@@ -81,12 +81,29 @@ def test_mcap_scene_and_frames(landing_run):
     ("landing.full_scale.roll_deg=0", "landing.full_scale.roll_deg"),
     ("landing.hover.altitude_m=0.05", "landing.hover.altitude_m"),
     ("landing.hover.max_wait_s=60", "landing.descent.time_s"),
-    ("landing.plant=twin", "landing.plant"),
+    ("landing.plant=bogus", "landing.plant"),
+    ("landing.plant=twin sensors.feedback=fused", "sensors.feedback"),      # the twin's loop is the load cell's PID
+    ("landing.plant=twin landing.twin_update_hz=30", "landing.twin_update_hz"),   # does not divide the 100 Hz loop
     ("landing.forecast.calibration_seed=1", "landing.forecast.calibration_seed"),
 ])
 def test_bad_input_is_one_line_naming_the_key(override, key, tmp_path):
-    line = cli_error(*TINY, override, cache_dir=tmp_path / "cache")
+    line = cli_error(*TINY, *override.split(), cache_dir=tmp_path / "cache")
     assert line.startswith(f"{key}:"), line
+
+
+@pytest.mark.slow
+def test_the_landing_on_the_hardware_twin(landing_run, tmp_path_factory):
+    """landing.plant=twin (sensors=paper_hardware): the same seas, the deck the twin's (not the ideal plant's), the
+    verdict's checks on the twin's true tensions."""
+    run = run_once(tmp_path_factory, "landing", *TINY, "landing.plant=twin", "sensors=paper_hardware")
+    m = metrics(run.parent, "landing")
+    assert m["plant"] == "twin" and m["twin"] == {"sensors": "paper_hardware", "update_hz": 10.0,
+                                                  "state_source": "encoder"}
+    df, ideal = pd.read_parquet(run / "landings.parquet"), pd.read_parquet(landing_run / "landings.parquet")
+    assert list(df.seed) == list(ideal.seed) and list(df.policy) == list(ideal.policy)
+    assert not np.allclose(df.roll, ideal.roll)
+    ok = df[df.success]
+    assert (ok.min_tension >= 2.0).all() and (ok.peak_tension <= 30.0).all() and (ok.qp_failures == 0).all()
 
 
 @pytest.mark.slow
