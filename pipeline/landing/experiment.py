@@ -299,7 +299,7 @@ def touchdown(w: Worker, d: Deck_, policy: str, k: int | None, t_k: float) -> Ou
     if d.twin:
         assert w.twin is not None
         after = w.twin.after(Reference(r.t[:j + n], r.pose[:j + n], r.vel[:j + n], r.acc[:j + n]), d.seed,
-                             float(d.t[j]), lambda x: plastic_jump(x, s.rig, w.loaded, v_drone))
+                             float(d.t[j]), lambda x: plastic_jump(x, s.rig, w.loaded, v_drone), tuple(v_drone))
         post, ref_pose, out.qp_failures = after.post, after.ref_pose, after.qp_failures
         outside = bool((post.tau < s.rig.tension_min).any() or (post.tau > s.rig.tension_max).any())
     else:

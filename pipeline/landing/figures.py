@@ -61,7 +61,8 @@ def success_vs_wait(summary: dict[str, Any]) -> Figure:
         if s["wait_mean_s"] is None:
             continue
         lo, hi = s["success_ci95_pct"]
-        ax.errorbar([s["wait_mean_s"]], [s["success_pct"]], yerr=[[s["success_pct"] - lo], [hi - s["success_pct"]]],
+        err = [[max(0.0, s["success_pct"] - lo)], [max(0.0, hi - s["success_pct"])]]   # 100 %: hi rounds below
+        ax.errorbar([s["wait_mean_s"]], [s["success_pct"]], yerr=err,
                     fmt="o", color=COLORS.get(p, "gray"), capsize=4, label=p)
     ax.set_xlabel("mean wait before touchdown (s)")
     ax.set_ylabel("successful landings (%)")

@@ -85,6 +85,7 @@ class TwinRig:
         self.tw, self.rig, self.loaded, self.model = tw, rig, loaded, model
         self.controller = at_rate(controller, tw.base.update_hz)
         self._dyn: tuple[TwinDynamics, TwinDynamics] | None = None
+        self._after: dict[tuple, After] = {}
 
     @property
     def dyn(self) -> tuple[TwinDynamics, TwinDynamics]:
@@ -117,8 +118,15 @@ class TwinRig:
             raise RuntimeError(f"sea {seed}: the platform left the frame on the twin")
         return on_grid(res, ref.t), res.tension[0][tick_before(res.t, ref.t)], res
 
-    def after(self, ref: Reference, seed: int, t_land: float, impact: Any) -> After:
-        """The twin re-run to the end of ``ref`` with the drone landing at ``t_land`` (module docstring)."""
+    def after(self, ref: Reference, seed: int, t_land: float, impact: Any, key: tuple = ()) -> After:
+        """The twin re-run to the end of ``ref`` with the drone landing at ``t_land`` (module docstring). ``key``
+        (non-empty): what else the impact depends on; the run is kept per sea under it (policies that descend at
+        the same frame share it: the run is deterministic)."""
+        memo = (seed, len(ref.t), t_land, *key)
+        if key and memo in self._after:
+            return self._after[memo]
+        if key and self._after and next(iter(self._after))[0] != seed:
+            self._after.clear()
         res, fb = self.run(ref, seed, (t_land, impact))
         k0 = res.landed if res.landed >= 0 else len(res.t) - 1
         t = res.t[k0:]
@@ -128,7 +136,10 @@ class TwinRig:
         nan = np.full(len(t), np.nan)
         post = SimResult(t, x, np.full(len(t), float(self.loaded.mass)), np.arange(len(t)), res.tension[0, k0:],
                          ok[last], nan, nan, nan, nan, bool(res.completed[0]), float(t[-1]))
-        return After(post, res.pose_ref[k0:], int((~ok[ft >= t[0] - 1e-9]).sum()), res)
+        out = After(post, res.pose_ref[k0:], int((~ok[ft >= t[0] - 1e-9]).sum()), res)
+        if key:
+            self._after[memo] = out
+        return out
 
 
 def tick_before(t: np.ndarray, at: np.ndarray) -> np.ndarray:

@@ -219,7 +219,8 @@ LANDING = Meaning(rules={"name": "str", "mass_kg": "num >=0", "time_s": "num >=0
                          "payload": "str choice=point_mass|rigid", "drone": "any", "drone.inertia_kgm2": "any",
                          "drone.com_height_m": "num >0", "drone.feet_m": "any", "drone.deck_margin_m": "num >=0",
                          # the drone-landing experiment (stage landing, pipeline/landing/)
-                         "policies": "any", "landings": "int >=1", "seed": "int >=0", "plant": "str choice=ideal",
+                         "policies": "any", "landings": "int >=1", "seed": "int >=0", "plant": "str choice=ideal|twin",
+                         "twin_update_hz": "num >0",   # plant twin: it must divide sensors.loop_hz (across groups)
                          "estimator": "str choice=paper|fitEllipse|fitEllipseDirect|ippe|sqpnp", "after_s": "num >0",
                          "pnp": "str choice=ippe|sqpnp|none",
                          "processes": "int >=1", "hover": "any", "hover.start_s": "num >=0",
