@@ -68,7 +68,7 @@ def run(ctx: StageContext) -> dict:
     if f.calibration_seas:       # held out: the compare seas (scored by the landings, never fitted on)
         setup, compare["calibration"] = montecarlo.calibrate(
             setup, list(range(f.calibration_seed, f.calibration_seed + f.calibration_seas)), seeds, L.processes)
-    rows, detail, estimation = montecarlo.run(setup, L.processes)
+    rows, detail, estimation, deck = montecarlo.run(setup, L.processes)
     summary = montecarlo.summary(rows, list(L.policies))
     ctx.table("landings", pd.DataFrame(rows))
     lim = setup.limits
@@ -89,10 +89,10 @@ def run(ctx: StageContext) -> dict:
                                                     camera["output"]["mcap_scale"], camera["output"]["jpeg_quality"]):
             out.write(topic, schema, msg, t)
     return {"policies": summary, "forecast": {**compare, "used": setup.forecast}, "estimation": estimation,
-            "limits": {"roll_deg": float(np.degrees(lim.roll)), "pitch_deg": float(np.degrees(lim.pitch)),
-                       "vz_m_s": lim.vz, "lateral_m": lim.lateral,
-                       "translation_scale": float(params["ship"]["translation_scale"]),
-                       "rotation_scale": float(params["ship"]["rotation_scale"])},
+            "deck": deck, "limits": {"roll_deg": float(np.degrees(lim.roll)), "pitch_deg": float(np.degrees(lim.pitch)),
+                                     "vz_m_s": lim.vz, "lateral_m": lim.lateral,
+                                     "translation_scale": float(params["ship"]["translation_scale"]),
+                                     "rotation_scale": float(params["ship"]["rotation_scale"])},
             "plant": L.plant, **({"twin": {"sensors": ctx.cfg.sensors.name, "update_hz": L.twin_update_hz,
                                            "state_source": ctx.cfg.plant.state_source}} if setup.twin else {}),
             "payload": L.payload, "trajectory": params["name"], "controller": ctx.cfg.controller.name,

@@ -39,7 +39,8 @@ def _sea(args: tuple[int, bool, frozenset[int]]) -> dict[str, Any]:
     n = stream.done
     errors = {name: wrap_angle(e[:n, :2] - stream.true_rpy[:n, :2]) for name, e in
               (("estimator", stream.est), ("pnp", stream.pnp))}
-    res: dict[str, Any] = {"rows": [_row(seed, o, causes.get(p)) for p, o in outs.items()], "errors": errors}
+    res: dict[str, Any] = {"rows": [_row(seed, o, causes.get(p)) for p, o in outs.items()], "errors": errors,
+                           "deck": _deck(w, d)}
     if detail:
         res["detail"] = {"seed": seed, "t": d.t, "x": d.x, "ref_pose": d.ref.pose, "tau": d.tau, "noise": d.noise,
                          "centre": d.centre, "frames_t": stream.t[:stream.done], "est": stream.est[:stream.done],
@@ -51,6 +52,23 @@ def _sea(args: tuple[int, bool, frozenset[int]]) -> dict[str, Any]:
                                                                                 o.post.idx)}
                                       for p, o in outs.items()}}
     return res
+
+
+def _deck(w: Worker, d: Any) -> np.ndarray:
+    """Over the hover (hover.start_s to the wait's end): the tracked deck's roll, pitch about home, the reference's,
+    and the tracking error (rad), (N, 6)."""
+    h = w.s.landing.hover
+    k = (d.t >= h.start_s - 1e-9) & (d.t <= h.start_s + h.max_wait_s + 1e-9)
+    home = np.asarray(w.s.rig.home_rpy, float)[:2]
+    return np.hstack([wrap_angle(d.x[k, 3:5] - home), wrap_angle(d.ref.pose[k, 3:5] - home),
+                      wrap_angle(d.x[k, 3:5] - d.ref.pose[k, 3:5])])
+
+
+def deck_motion(decks: list[np.ndarray]) -> dict[str, Any]:
+    """RMS (deg) over every sea's hover of the tracked deck's roll and pitch, the reference's, the tracking error."""
+    rms = np.degrees(np.sqrt(np.mean(np.vstack(decks) ** 2, axis=0)))
+    return {name: {"roll_rms_deg": float(rms[2 * i]), "pitch_rms_deg": float(rms[2 * i + 1])}
+            for i, name in enumerate(("tracked", "reference", "tracking_error"))}
 
 
 def _errors(seed: int) -> dict[str, np.ndarray]:
@@ -107,15 +125,17 @@ def calibrate(setup: Setup, seeds: list[int], held_out: list[int], processes: in
         "held_out_normalised_rms_before": rms(z[len(seeds):]), "held_out_normalised_rms_after": rms(z_after)}
 
 
-def run(setup: Setup, processes: int) -> tuple[list[dict[str, Any]], dict[str, Any], dict[str, Any]]:
-    """Every sea (parallel): the per-landing rows, the first sea's detail (timeline, MCAP) and the RMS error of
-    the estimator and of landing.pnp on every rendered frame (estimation_errors)."""
+def run(setup: Setup, processes: int) -> tuple[list[dict[str, Any]], dict[str, Any], dict[str, Any], dict[str, Any]]:
+    """Every sea (parallel): the per-landing rows, the first sea's detail (timeline, MCAP), the RMS error of
+    the estimator and of landing.pnp on every rendered frame (estimation_errors) and the deck's motion
+    (deck_motion)."""
     L = setup.landing
     seeds = [L.seed + i for i in range(L.landings)]
     keep = frozenset(range(0, 5 * L.output.mcap_frames, 5))
     res = _map(setup, _sea, [(s, i == 0, keep if i == 0 else frozenset()) for i, s in enumerate(seeds)], processes)
     rows = [r for x in res for r in x["rows"]]
-    return rows, res[0]["detail"], estimation_errors([x["errors"] for x in res], L.estimator, L.pnp)
+    return (rows, res[0]["detail"], estimation_errors([x["errors"] for x in res], L.estimator, L.pnp),
+            deck_motion([x["deck"] for x in res]))
 
 
 def estimation_errors(errors: list[dict[str, np.ndarray]], estimator: str, pnp: str) -> dict[str, Any]:

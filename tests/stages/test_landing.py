@@ -34,6 +34,9 @@ def test_metrics_contract(landing_run):
     assert m["limits"]["roll_deg"] == pytest.approx(5.0) and m["limits"]["pitch_deg"] == pytest.approx(3.0)
     assert m["limits"]["vz_m_s"] == pytest.approx(0.02) and m["limits"]["lateral_m"] == pytest.approx(0.01)
     assert m["payload"] == "rigid" and m["plant"] == "ideal"
+    deck = m["deck"]          # the ideal plant tracks the ship: its error a small fraction of the deck's motion
+    assert deck["reference"]["roll_rms_deg"] > 1.0
+    assert deck["tracking_error"]["roll_rms_deg"] < 0.05 * deck["reference"]["roll_rms_deg"]
     assert m["forecast"]["used"] == "spectral"
     cal = m["forecast"]["calibration"]           # seas 2000-2007 scale the covariance; held out: the compare sea
     assert cal["seeds"] == list(range(2000, 2008)) and cal["held_out_seeds"] == [0]
