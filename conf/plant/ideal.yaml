@@ -12,7 +12,7 @@ defaults:
 name: ideal
 kind: ideal
 update_hz: []               # interface rates of the twin (unused on the ideal plant: each controller runs at its own rate)
-state_source: encoder       # twin only
+state_source: encoder       # twin only (and landing.plant=twin, which reads it and mocap below)
 mocap:                      # twin, state_source=mocap (pipeline/control/mocap.py). The seed tracked five markers on the
                             #   platform with three cameras (§4.2.4, Fig. 4.14) and gives no rate, latency or noise:
   rate_hz: 100.0            # ASSUMED: a small three-camera system; also the twin's loop rate (frames on its ticks)
