@@ -496,11 +496,17 @@ def forecast_errors(w: Worker, seed: int) -> dict[str, np.ndarray]:
 def calibration_errors(w: Worker, seed: int) -> np.ndarray:
     """The forecaster's (as set up: calibrated or not) normalised path errors (forecast.normalised_errors) over the
     contact window on sea ``seed``'s hover, fed the reference deck's true roll and pitch at the camera frames (the
-    camera estimate's measured error, 0.01°, is far below the forecast's)."""
+    camera estimate's measured error, 0.01°, is far below the forecast's) — on the twin, the tracked deck's (its
+    tracking error is part of the motion the drone forecasts; on the ideal plant it is 0.008° RMS)."""
     s = w.s
-    ref = w.reference(seed)
+    if w.twin is not None:
+        d = sea_deck(w, seed)
+        src_t, src_pose = d.t, d.x[:, :6]
+    else:
+        ref = w.reference(seed)
+        src_t, src_pose = ref.t, ref.pose
     n = window(s)
     t = s.landing.hover.start_s + np.arange(s.frames + n) / s.camera.rate_hz
     home = np.asarray(s.rig.home_rpy, float)
-    y = wrap_angle(np.column_stack([np.interp(t, ref.t, ref.pose[:, 3 + i]) for i in range(2)]) - home[:2])
+    y = wrap_angle(np.column_stack([np.interp(t, src_t, src_pose[:, 3 + i]) for i in range(2)]) - home[:2])
     return normalised_errors(forecaster(s), y, n)
