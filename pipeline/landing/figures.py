@@ -40,9 +40,10 @@ def timeline(detail: dict[str, Any], limits: Any, home_rpy: np.ndarray, title: s
     tau = detail["tau"]
     ax[2].plot(t, tau, lw=0.6)
     for o in detail["outcomes"].values():
-        if o["post"] is not None:
-            ax[2].plot(o["post"][0][:-1], o["post"][2][np.minimum(np.arange(len(o["post"][0]) - 1) // 10,
-                                                                  len(o["post"][2]) - 1)], "k", lw=0.4, alpha=0.5)
+        if o["post"] is not None:      # (t, x, tau at the steps idx): each step's tensions held to the next
+            pt, _, ptau, pidx = o["post"]
+            held = np.clip(np.searchsorted(pidx, np.arange(len(pt) - 1), side="right") - 1, 0, len(ptau) - 1)
+            ax[2].plot(pt[:-1], ptau[held], "k", lw=0.4, alpha=0.5)
     ax[2].set_ylabel("cable tension (N)")
     ax[2].set_xlabel("t (s)")
     lo = detail["frames_t"][0] - 1.0 if len(detail["frames_t"]) else t[0]
@@ -60,7 +61,8 @@ def success_vs_wait(summary: dict[str, Any]) -> Figure:
         if s["wait_mean_s"] is None:
             continue
         lo, hi = s["success_ci95_pct"]
-        ax.errorbar([s["wait_mean_s"]], [s["success_pct"]], yerr=[[s["success_pct"] - lo], [hi - s["success_pct"]]],
+        err = [[max(0.0, s["success_pct"] - lo)], [max(0.0, hi - s["success_pct"])]]   # 100 %: hi rounds below
+        ax.errorbar([s["wait_mean_s"]], [s["success_pct"]], yerr=err,
                     fmt="o", color=COLORS.get(p, "gray"), capsize=4, label=p)
     ax.set_xlabel("mean wait before touchdown (s)")
     ax.set_ylabel("successful landings (%)")
