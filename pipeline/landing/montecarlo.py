@@ -3,7 +3,9 @@
 forecasters compared first on the ``forecast.compare_seas`` first seas; per-policy summaries."""
 from __future__ import annotations
 
+import logging
 import multiprocessing as mp
+import time
 from dataclasses import asdict, replace
 from typing import Any
 
@@ -15,6 +17,7 @@ from pipeline.landing.forecast import calibration
 from pipeline.landing.stats import mean, p95, wilson
 from pipeline.rig.kinematics import wrap_angle
 
+log = logging.getLogger(__name__)
 CAUSES = ("estimation", "forecast", "tracking", "other")
 _WORKER: Worker | None = None
 
@@ -76,19 +79,30 @@ def _errors(seed: int) -> dict[str, np.ndarray]:
     return forecast_errors(_WORKER, seed)
 
 
-def _map(setup: Setup, fn: Any, items: list, processes: int) -> list:
+def _map(setup: Setup, fn: Any, items: list, processes: int, what: str) -> list:
+    """fn over items (in order) on ``processes`` forked workers, a progress line per finished item."""
+    start, out = time.perf_counter(), []
+
+    def done(result: Any) -> None:
+        out.append(result)
+        log.info("[landing] %s: %d/%d seas, %.0f s", what, len(out), len(items), time.perf_counter() - start)
+
     if processes <= 1 or len(items) <= 1:
         with threadpool_limits(1):
             _init(setup)
-            return [fn(i) for i in items]
+            for i in items:
+                done(fn(i))
+        return out
     with mp.get_context("fork").Pool(min(processes, len(items)), initializer=_init, initargs=(setup,)) as pool:
-        return pool.map(fn, items, chunksize=1)
+        for result in pool.imap(fn, items, chunksize=1):
+            done(result)
+    return out
 
 
 def compare_forecasts(setup: Setup, seeds: list[int], processes: int) -> dict[str, Any]:
     """RMS forecast error (deg) over the descent time of ``ar`` and ``spectral`` on the full hovers of ``seeds``,
     and the camera estimate's RMS error; ``pick``: the smaller total."""
-    errs = _map(setup, _errors, seeds, processes)
+    errs = _map(setup, _errors, seeds, processes, "forecasters compared")
     out: dict[str, Any] = {"seas": len(seeds)}
     for kind in ("ar", "spectral", "estimate"):
         e = np.vstack([x[kind] for x in errs])
@@ -115,9 +129,9 @@ def calibrate(setup: Setup, seeds: list[int], held_out: list[int], processes: in
     outside the landings), and the normalised errors' RMS per angle before and after it on those and on the
     ``held_out`` seas."""
     s0 = replace(setup, scale=None)
-    z = _map(s0, _calib, seeds + held_out, processes)
+    z = _map(s0, _calib, seeds + held_out, processes, "forecast calibration")
     scale = calibration(np.concatenate(z[:len(seeds)]))
-    z_after = _map(replace(s0, scale=scale), _calib, held_out, processes)
+    z_after = _map(replace(s0, scale=scale), _calib, held_out, processes, "calibration held out")
     rms = lambda zz: np.sqrt(np.nanmean(np.concatenate(zz) ** 2, axis=(0, 2))).tolist()  # noqa: E731
     return replace(setup, scale=scale), {
         "seeds": seeds, "held_out_seeds": held_out, "scale_min": scale.min(axis=1).tolist(),
@@ -132,7 +146,8 @@ def run(setup: Setup, processes: int) -> tuple[list[dict[str, Any]], dict[str, A
     L = setup.landing
     seeds = [L.seed + i for i in range(L.landings)]
     keep = frozenset(range(0, 5 * L.output.mcap_frames, 5))
-    res = _map(setup, _sea, [(s, i == 0, keep if i == 0 else frozenset()) for i, s in enumerate(seeds)], processes)
+    res = _map(setup, _sea, [(s, i == 0, keep if i == 0 else frozenset()) for i, s in enumerate(seeds)], processes,
+               "landings")
     rows = [r for x in res for r in x["rows"]]
     return (rows, res[0]["detail"], estimation_errors([x["errors"] for x in res], L.estimator, L.pnp),
             deck_motion([x["deck"] for x in res]))
