@@ -134,8 +134,7 @@ def ideal_cases(compare: dict[str, config.Controller], own: config.Controller, o
 def twin_cases(compare: dict[str, config.Controller], rates: list[float], source: str, previews: list[float],
                rig: Rig, model: PlatformModel, dyn: TwinDynamics, twin: TwinParams, loadcells: LoadCellArray,
                ref: Reference, landing: Landing | None, stick: np.ndarray, rng: Callable[[], np.random.Generator],
-               lag: LagModel | None = None, mocap: Callable[[], Mocap] | None = None,
-               loadcell_gains: tuple[float, ...] = (0.0,),
+               lag: LagModel | None, mocap: Callable[[], Mocap] | None, loadcell_gains: tuple[float, ...],
                ) -> tuple[list[dict], dict[str, tuple[np.ndarray, np.ndarray]]]:
     """Every compared controller on the twin at every interface rate, without and with each preview, and an MPC
     also predicting through the actuator model ``lag`` (label "… actuators"; no preview: it models the delay), once
