@@ -40,8 +40,9 @@ def test_metrics_contract(landing_run):
     assert m["forecast"]["used"] == "spectral"
     cal = m["forecast"]["calibration"]           # seas 2000-2007 scale the covariance; held out: the compare sea
     assert cal["seeds"] == list(range(2000, 2008)) and cal["held_out_seeds"] == [0]
-    assert all(0.0 < v < 10.0 for k in ("held_out_normalised_rms_before", "held_out_normalised_rms_after")
-               for v in cal[k])
+    # fitted on seas 2000-2007, the scale brings the held-out sea's normalised errors towards RMS 1, per angle
+    for before, after in zip(cal["held_out_normalised_rms_before"], cal["held_out_normalised_rms_after"], strict=True):
+        assert abs(after - 1.0) < abs(before - 1.0)
     est = m["estimation"]                       # the Chapter 5 estimator and SQPnP on the same rendered frames
     assert est["common_frames"] > 0 and est["common_frames"] <= est["frames"]
     for name in ("paper", "sqpnp"):
