@@ -130,7 +130,7 @@ class TwinRig:
         res, fb = self.run(ref, seed, (t_land, impact))
         k0 = res.landed if res.landed >= 0 else len(res.t) - 1
         t = res.t[k0:]
-        x = np.hstack([res.pose[0, k0:], res.velocity[0, k0:]])       # type: ignore[index]
+        x = np.hstack([res.pose[0, k0:], res.velocity[0, k0:]])
         ft, ok = np.asarray(fb.t), np.asarray(fb.ok, dtype=bool)
         last = np.clip(np.searchsorted(ft, t + 1e-9) - 1, 0, len(ft) - 1)
         nan = np.full(len(t), np.nan)
@@ -149,5 +149,5 @@ def tick_before(t: np.ndarray, at: np.ndarray) -> np.ndarray:
 
 def on_grid(res: PlantRun, at: np.ndarray) -> np.ndarray:
     """Run 0's platform states [pose, Euler rates] (len(at), 12), linear between ticks."""
-    x = np.hstack([res.pose[0], res.velocity[0]])                   # type: ignore[index]
+    x = np.hstack([res.pose[0], res.velocity[0]])
     return np.column_stack([np.interp(at, res.t, x[:, i]) for i in range(12)])

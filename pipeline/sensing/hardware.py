@@ -102,8 +102,8 @@ state; landed the tick at which a payload landed (-1: none)."""
     samples: np.ndarray
     sample_t: np.ndarray
     completed: np.ndarray
-    velocity: np.ndarray | None = None
-    landed: int = -1
+    velocity: np.ndarray
+    landed: int
 
 
 def pid_gains_at(fk: ElasticFk, p: TwinParams, x0: np.ndarray, Lu: np.ndarray) -> PidGains:
@@ -221,7 +221,7 @@ def run_plant(rig: Rig, model: PlatformModel, dyn: TwinDynamics, params: Sequenc
         pose[:, k], vel[:, k], bus_rec[:, k] = z[:6].T, z[6:12].T, bus
         if k == K - 1:
             break
-        m_k = payload.mass if landed >= 0 else rig.mass if mass is None else mass(float(t[k]))  # type: ignore[union-attr]
+        m_k = payload.mass if payload is not None and landed >= 0 else rig.mass if mass is None else mass(float(t[k]))
         z_new, tau_new = dyn.step(z, volts.T, Lu0, m_k, theta)
         bus = np.array([m.bus_voltage(command[r], volts[r], z_new[12 + c:, r]) for r, m in enumerate(motors)])
         alive &= np.all(np.isfinite(z_new), axis=0) & np.all((z_new[:3] > lo) & (z_new[:3] < hi), axis=0)
