@@ -8,6 +8,7 @@ import functools
 
 import pytest
 from hydra import compose, initialize_config_dir
+from hydra.core.override_parser.overrides_parser import OverridesParser
 from omegaconf import DictConfig, OmegaConf
 
 from pipeline.control.config import EsClfQp
@@ -72,10 +73,32 @@ def _memoised_digests():
 
 
 @functools.cache
-def _cfg(*overrides: str) -> DictConfig:
+def _composed(*overrides: str) -> DictConfig:
     config.register()
     with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
         return compose("config", list(overrides))
+
+
+@functools.cache
+def _cfg(*overrides: str) -> DictConfig:
+    """The config of ``overrides``: a group selection (``trajectory=perry_ss6_bem``) composed by Hydra, a value
+    (``rig.gravity=9.80665``) parsed by Hydra's override parser and set on a copy of the composed default (one
+    compose instead of one per row; ``test_values_set_on_the_default_equal_hydra_s_compose`` checks the two agree)."""
+    base = _composed()
+    parsed = OverridesParser.create().parse_overrides(list(overrides))
+    if any(isinstance(base.get(o.key_or_group), DictConfig) for o in parsed):
+        return _composed(*overrides)
+    cfg = copy.deepcopy(base)
+    for o in parsed:
+        OmegaConf.update(cfg, o.key_or_group, o.value(), merge=False)
+    return cfg
+
+
+@pytest.mark.parametrize("override", ["seed=1", "rig.gravity=9.80665", "workspace.conditions=[static,floor]",
+                                      "landing.announced=true", "plant.kind=twin"])
+def test_values_set_on_the_default_equal_hydra_s_compose(override):
+    assert OmegaConf.to_container(_cfg(override), resolve=True) == \
+        OmegaConf.to_container(_composed(override), resolve=True)
 
 
 @functools.cache
