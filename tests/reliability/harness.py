@@ -88,7 +88,9 @@ def _write_primary(name: str, keep: Any) -> None:
 @functools.cache
 def broken_groups() -> dict[str, str]:
     """Groups whose default option does not compose or validate on its own (work in progress elsewhere):
-    group -> the error. They are left out of the tests' primary config; the baseline test reports them."""
+    group -> the error. They are left out of the tests' primary config; the baseline test reports them. Writes
+    each group's ``solo_<group>`` primary (``base`` composes them). When conf/config.yaml itself composes and
+    validates, no group is broken: one compose instead of one per group."""
     absent = set(absent_groups())
     chosen = [e for e in map(_entry, _defaults()) if e and e[1] is not None and e[0] not in absent]
     for group, _ in chosen:
@@ -96,6 +98,14 @@ def broken_groups() -> dict[str, str]:
     out = {}
     config.register()
     GlobalHydra.instance().clear()
+    if not absent:
+        with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+            try:
+                config.validate(compose("config"))
+                return out
+            except Exception:  # noqa: BLE001 - some group is unusable: find which, one at a time, below
+                pass
+        GlobalHydra.instance().clear()
     with initialize_config_dir(config_dir=str(_scratch_conf()), version_base="1.3"):
         for group, _ in chosen:
             try:
