@@ -15,7 +15,6 @@ from pipeline.design import figures, objectives, search, space, study
 from pipeline.design.config import DesignConfig
 from pipeline.engine.runner import StageContext, code_digest, stage
 from pipeline.motion.params import from_params
-from pipeline.rig.parts import Drone
 from pipeline.rig.workspace import grid_positions
 
 log = logging.getLogger(__name__)
@@ -64,17 +63,17 @@ def run(ctx: StageContext) -> dict[str, Any]:
     start = time.perf_counter()
     held_cases = study.held_out_cases(ctx.cfg.trajectory.as_dict(), cfg.held_out_orientations, cfg.seed)
     held_setup = replace(setup(cfg.final_grid_step_m, len(reference.t), builder=False), cases=held_cases)
-    final, reading, verdict = study.finals(setup(cfg.final_grid_step_m, ref.final_stride, builder=False), held_setup,
-                                           paper, final_designs, cfg.workers)
+    final_setup = setup(cfg.final_grid_step_m, ref.final_stride, builder=False)
+    final, reading, verdict = study.finals(final_setup, held_setup, paper, final_designs, cfg.workers)
     final_s = time.perf_counter() - start
-    _write(ctx, trials, names, chosen, final_designs, final, reading, base, verdict, cfg, paper, drone)
+    _write(ctx, trials, names, chosen, final_designs, final, reading, base, verdict, cfg, paper, final_setup)
     return study.metrics(name, path, names, constraints_met, trials, evaluated, before, search_s, final_s, cfg,
                          front, final_designs, chosen, final, reading, paper, verdict, on_deck is not None)
 
 
 def _write(ctx: StageContext, trials: list, names: list[str], chosen: list, final_designs: dict[str, space.Design],
            final: dict[str, Any], reading: dict[str, Any], base: space.Base, verdict: dict[str, Any],
-           cfg: DesignConfig, paper: dict[str, space.Design], drone: Drone | None) -> None:
+           cfg: DesignConfig, paper: dict[str, space.Design], final_setup: search.Setup) -> None:
     ctx.csv("trials", pd.DataFrame(study.trials_rows(trials, names)))
     ctx.csv("finalists_vs_table_3_2", pd.DataFrame(study.finalists_rows(final, reading, paper, verdict)))
     conf = ctx.out / "conf" / "rig"
@@ -84,7 +83,7 @@ def _write(ctx: StageContext, trials: list, names: list[str], chosen: list, fina
         about = ", ".join(f"{k} {v}" for k, v in space.describe(d).items())
         (conf / f"{n}.yaml").write_text(f"# Design-search finalist {n} (study {cfg.storage}): {about}\n"
                                         + OmegaConf.to_yaml(OmegaConf.create(space.rig_config(n, d, rig, base.parts))))
-        box = objectives.drone_box(drone, rig.platform_box) if drone and rig.platform_box is not None else None
+        box = search.carried_box(rig, final_setup)
         ctx.figure(f"rig_{n}", figures.rig_figure(rig, n, d.kinds, box),
                    f"Finalist {n}: the rig at home (frame, cables, platform) and its platform with the attachment "
                    f"point of each cable (w = {d.width * 1e3:.1f} mm, h = {d.height * 1e3:.1f} mm, "
