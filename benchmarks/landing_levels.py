@@ -89,7 +89,7 @@ def main() -> None:
         s, cal = montecarlo.calibrate(s, list(range(f.calibration_seed, f.calibration_seed + f.calibration_seas)),
                                       seeds[:f.compare_seas], a.processes)
         print("calibration", cal)
-    res = montecarlo._map(s, sea, seeds, a.processes)
+    res = montecarlo._map(s, sea, seeds, a.processes, "levels")
     print(f"{a.seas} seas from {s.landing.seed}, overrides {a.overrides or 'none'}")
     for src in SOURCES:
         for lv in LEVELS:

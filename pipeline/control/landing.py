@@ -207,11 +207,12 @@ class Landing:
                 f"the cubic descent of {dh:g} m in {self.descent.time_s} s overshoots below the flare height unless "
                 f"touchdown_speed_m_s <= 3 x {dh:g} m / time = {3 * dh / self.descent.time_s:.3g}")
 
-    def check_twin(self, sensors: Any, rig: Rig, plant: Any) -> None:
+    def check_twin(self, sensors: Any, rig: Rig, plant: Any, controller: Any) -> None:
         """landing.plant=twin across groups (before any stage): the rig has the seed's load cells, the twin's PID
         feeds back the low-passed load cell (the loop run_plant simulates), the interface rate and, with
-        plant.state_source=mocap, the motion capture's frame rate divide the twin's loop rate, and the payload is
-        the rigid drone (the twin carries its impact and body)."""
+        plant.state_source=mocap, the motion capture's frame rate divide the twin's loop rate and its latency is
+        shorter than the controller's horizon (an MPC's: a plan that ends before the newest frame's instant has
+        nothing to act on), and the payload is the rigid drone (the twin carries its impact and body)."""
         sensors.check_rig(rig, "landing.plant: twin", "use landing.plant=ideal or a cube-family rig (rig=d0 ...)")
         require(sensors.feedback == "loadcell", "sensors.feedback",
                 f"landing.plant=twin runs the twin's PID on the low-passed load cell (pipeline.sensing.hardware."
@@ -221,6 +222,11 @@ class Landing:
                 f"{self.payload!r}")
         rates = [("landing.twin_update_hz", self.twin_update_hz)]
         rates += [("plant.mocap.rate_hz", plant.mocap.rate_hz)] if plant.state_source == "mocap" else []
+        horizon = getattr(controller, "horizon_s", None)
+        if plant.state_source == "mocap" and horizon is not None:
+            require(plant.mocap.latency_s < horizon, "plant.mocap.latency_s",
+                    f"{plant.mocap.latency_s:g} s is not shorter than the landing controller's horizon "
+                    f"controller.horizon_s = {horizon:g} s: it would plan only for instants already past")
         for key, r in rates:
             n = sensors.loop_hz / r
             require(round(n) >= 1 and abs(n - round(n)) < 1e-9, key,

@@ -97,7 +97,7 @@ def validate(cfg: DictConfig) -> None:
         from pipeline.rig.config import build
 
         built["landing"].check_twin(built["sensors"], build(cast(dict[str, Any], OmegaConf.to_container(
-            cfg.rig, resolve=True))), built["plant"])
+            cfg.rig, resolve=True))), built["plant"], built.get("controller"))
     if "rig" in cfg and "landing" in cfg:   # across groups: a parts-model deck must hold the rigid drone
         from pipeline.rig.parts import deck_violation
 

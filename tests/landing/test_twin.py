@@ -95,7 +95,10 @@ def test_the_twin_landing_s_refusals_name_the_key():
     landing = compose_typed("landing", "drone_1kg", "payload=rigid", "plant=twin")
     sensors, plant, d0 = (compose_typed("sensors", "paper_hardware"), compose_typed("plant", "ideal"),
                           build(compose_group("rig", "d0")))
-    landing.check_twin(sensors, d0, plant)
+    es, mpc = compose_typed("controller", "es_clf_qp"), compose_typed("controller", "mpc", "horizon_s=0.12")
+    mocap = replace(plant, state_source="mocap")
+    landing.check_twin(sensors, d0, plant, es)
+    landing.check_twin(sensors, d0, replace(mocap, mocap=replace(plant.mocap, latency_s=mpc.horizon_s * 0.99)), mpc)
     cases = [
         (replace(landing, twin_update_hz=30.0), sensors, d0, plant, "landing.twin_update_hz: 30 Hz does not divide"),
         (landing, replace(sensors, feedback="fused"), d0, plant, "sensors.feedback: landing.plant=twin runs"),
@@ -104,7 +107,11 @@ def test_the_twin_landing_s_refusals_name_the_key():
          "plant.mocap.rate_hz: 33 Hz does not divide"),
         (landing, sensors, build(compose_group("rig", "ipanema_2")), plant, "landing.plant: twin needs the seed's"),
     ]
-    for lnd, sns, rig, plt, start in cases:
+    cases = [(*c[:4], es, c[4]) for c in cases] + [
+        (landing, sensors, d0, replace(mocap, mocap=replace(plant.mocap, latency_s=mpc.horizon_s)), mpc,
+         "plant.mocap.latency_s: "),
+    ]
+    for lnd, sns, rig, plt, ctl, start in cases:
         with pytest.raises(ConfigError) as exc:
-            lnd.check_twin(sns, rig, plt)
+            lnd.check_twin(sns, rig, plt, ctl)
         assert str(exc.value).startswith(start) and "\n" not in str(exc.value), str(exc.value)
