@@ -62,7 +62,7 @@ def run(ctx: StageContext) -> dict:
     setup = build(L, rig, ctx.cfg.controller, params, camera, hydro, spectral, tw)
     check_view(setup.camera, L, camera["focal_angles_deg"], float(3.0 * np.sqrt(0.5 * np.sum(spectral[0][:, 0] ** 2))))
     seeds = [L.seed + i for i in range(min(L.forecast.compare_seas, L.landings))]
-    compare = montecarlo.compare_forecasts(setup, seeds, L.processes)
+    setup, compare = montecarlo.compare_forecasts(setup, seeds, L.processes)
     setup = montecarlo.with_forecast(setup, compare["pick"] if L.forecast.model == "auto" else L.forecast.model)
     f = L.forecast
     if f.calibration_seas:       # held out: the compare seas (scored by the landings, never fitted on)

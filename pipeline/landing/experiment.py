@@ -24,6 +24,7 @@ tracking replaced by truth carries the drone on the ideal plant (the twin cannot
 """
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -76,7 +77,8 @@ class Setup:
     """Everything a worker needs (picklable): the rig, its loaded twin, the controller config, the landing config,
     the trajectory preset (plain dict), the ship model's folder and deck point (kind ship_bem), the camera, limits,
     the spectral model (roll, pitch amplitudes (N,2) and encounter frequencies), the forecaster kind and its
-    covariance calibration (None: uncalibrated)."""
+    covariance calibration (None: uncalibrated), the tracked decks already simulated (the forecasters' compare
+    seas, reused by the calibration's held-out seas and the landings: the same seed gives the same deck)."""
 
     rig: Any
     controller: Any
@@ -90,6 +92,7 @@ class Setup:
     t_end: float
     scale: np.ndarray | None = None     # the forecast covariance's calibration (Forecaster.path), once measured
     twin: TwinSpec | None = None        # landing.plant twin: the hardware twin the rig runs on (None: ideal)
+    tracked: Mapping[int, Deck_] = field(default_factory=dict)   # seas already tracked (compare seas): sea_deck's
 
     @property
     def frames(self) -> int:
@@ -156,8 +159,11 @@ class Deck_:
 
 
 def sea_deck(w: Worker, seed: int, truth_tracking: bool = False) -> Deck_:
-    """The tracked deck of sea ``seed`` (or the reference itself), with the drone's hover error."""
+    """The tracked deck of sea ``seed`` (or the reference itself), with the drone's hover error; Setup.tracked's
+    when that sea was tracked already."""
     s = w.s
+    if not truth_tracking and seed in s.tracked:
+        return s.tracked[seed]
     ref = w.reference(seed)
     if truth_tracking:
         x, tau = np.hstack([ref.pose, ref.vel]), np.full((len(ref.t), s.rig.m), np.nan)
@@ -472,12 +478,11 @@ def run_sea(w: Worker, seed: int,
     return d, stream, outs, causes
 
 
-def forecast_errors(w: Worker, seed: int) -> dict[str, np.ndarray]:
-    """Forecast error (rad, (frames, 2)) of both forecasters over the descent time on sea ``seed``'s full hover,
-    from the camera estimates, against the true deck attitude (NaN where a forecaster has none yet)."""
+def forecast_errors(w: Worker, d: Deck_) -> dict[str, np.ndarray]:
+    """Forecast error (rad, (frames, 2)) of both forecasters over the descent time on the full hover over the
+    tracked deck d, from the camera estimates, against the true deck attitude (NaN where a forecaster has none yet)."""
     s = w.s
-    d = sea_deck(w, seed)
-    st = Stream(s, d, seed)
+    st = Stream(s, d, d.seed)
     h = horizon(s)
     out = {}
     for kind in ("ar", "spectral"):

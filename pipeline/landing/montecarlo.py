@@ -12,7 +12,17 @@ from typing import Any
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from pipeline.landing.experiment import Outcome, Setup, Worker, calibration_errors, forecast_errors, horizon, run_sea
+from pipeline.landing.experiment import (
+    Deck_,
+    Outcome,
+    Setup,
+    Worker,
+    calibration_errors,
+    forecast_errors,
+    horizon,
+    run_sea,
+    sea_deck,
+)
 from pipeline.landing.forecast import calibration
 from pipeline.landing.stats import mean, p95, wilson
 from pipeline.rig.kinematics import wrap_angle
@@ -74,9 +84,10 @@ def deck_motion(decks: list[np.ndarray]) -> dict[str, Any]:
             for i, name in enumerate(("tracked", "reference", "tracking_error"))}
 
 
-def _errors(seed: int) -> dict[str, np.ndarray]:
+def _errors(seed: int) -> tuple[dict[str, np.ndarray], Deck_]:
     assert _WORKER is not None
-    return forecast_errors(_WORKER, seed)
+    d = sea_deck(_WORKER, seed)
+    return forecast_errors(_WORKER, d), d
 
 
 def _map(setup: Setup, fn: Any, items: list, processes: int, what: str) -> list:
@@ -99,10 +110,12 @@ def _map(setup: Setup, fn: Any, items: list, processes: int, what: str) -> list:
     return out
 
 
-def compare_forecasts(setup: Setup, seeds: list[int], processes: int) -> dict[str, Any]:
+def compare_forecasts(setup: Setup, seeds: list[int], processes: int) -> tuple[Setup, dict[str, Any]]:
     """RMS forecast error (deg) over the descent time of ``ar`` and ``spectral`` on the full hovers of ``seeds``,
-    and the camera estimate's RMS error; ``pick``: the smaller total."""
-    errs = _map(setup, _errors, seeds, processes, "forecasters compared")
+    and the camera estimate's RMS error; ``pick``: the smaller total. The setup returned holds the seas' tracked
+    decks (Setup.tracked: their landings and calibration do not track them again)."""
+    res = _map(setup, _errors, seeds, processes, "forecasters compared")
+    errs = [e for e, _ in res]
     out: dict[str, Any] = {"seas": len(seeds)}
     for kind in ("ar", "spectral", "estimate"):
         e = np.vstack([x[kind] for x in errs])
@@ -116,7 +129,7 @@ def compare_forecasts(setup: Setup, seeds: list[int], processes: int) -> dict[st
         out[kind]["common_rms_deg"] = float(np.degrees(np.sqrt(np.mean(e ** 2)))) if len(e) else None
     a, s = out["ar"]["common_rms_deg"], out["spectral"]["common_rms_deg"]
     out["pick"] = "ar" if (a is not None and s is not None and a < s) else "spectral"
-    return out
+    return replace(setup, tracked={**setup.tracked, **{d.seed: d for _, d in res}}), out
 
 
 def _calib(seed: int) -> np.ndarray:
