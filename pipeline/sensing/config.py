@@ -68,6 +68,9 @@ class LoadCell:
 
 @dataclass
 class Pid:
+    """``simc``: gains from the loop's delay (pid.simc_pi, τ_c = tau_c_factor · θ; K_d = K_p T_d with the
+    derivative time T_d = derivative_time_factor · θ); ``fixed``: kp, ki, kd."""
+
     mode: str = MISSING
     tau_c_factor: float = MISSING
     kp: float = MISSING
@@ -81,23 +84,27 @@ class Pid:
 
 @dataclass
 class Fusion:
-    filter: str = MISSING
-    process_voltage_v: float = MISSING
-    offset_walk_n_per_sqrt_s: float = MISSING
-    encoder_model_std_n: float = MISSING
-    dynamic_tension_std_n: float = MISSING
-    dynamic_tension_time_s: float = MISSING
-    command_accel_share: float = MISSING
-    complementary_hz: float = MISSING
+    """Noise model of the tension estimators (kalman.py, complementary.py) and which filter is ``fused``."""
+
+    filter: str = MISSING                    # which Kalman filter is the ``fused`` feedback (per_cable | joint)
+    process_voltage_v: float = MISSING       # command change the motor model turns into σ_a (kalman.motor_accel_std)
+    offset_walk_n_per_sqrt_s: float = MISSING   # N/√s
+    encoder_model_std_n: float = MISSING     # N, unmodelled encoder-tension error added to the quantisation
+    dynamic_tension_std_n: float = MISSING   # N, σ_d of the Gauss–Markov tension share the encoder misses (kalman.py)
+    dynamic_tension_time_s: float = MISSING  # s, its correlation time T_d
+    command_accel_share: float = MISSING     # β of kalman.py: share of the commands' motor acceleration added to σ_a
+    complementary_hz: float = MISSING        # crossover of the complementary filter
 
 
 @dataclass
 class Dropouts:
-    packet_loss: float = MISSING
-    nan_prob: float = MISSING
-    encoder_loss: float = MISSING
+    """Radio and encoder faults of the twin (probabilities per packet, value or tick; one outage window)."""
+
+    packet_loss: float = MISSING       # probability a load-cell packet never arrives
+    nan_prob: float = MISSING          # probability one value of an arriving packet is NaN
+    encoder_loss: float = MISSING      # probability the encoder read of a tick fails
     outage_start_s: float = MISSING
-    outage_s: float = MISSING
+    outage_s: float = MISSING          # every packet sampled in [start, start + outage) is lost
 
 
 @dataclass

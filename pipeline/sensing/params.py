@@ -1,7 +1,7 @@
 """The twin's parameters from the ``sensors`` config (a plain dict) and the rig's cable: the one place they are built.
 
-Every value comes from the config (conf/sensors/*.yaml); the dataclasses of twin.py hold no defaults. Sub-
-dataclasses whose field names are the config keys (``pid``, ``fusion``, ``dropouts``) are built by keyword;
+Every value comes from the config (conf/sensors/*.yaml); the dataclasses of twin.py hold no defaults. The config's
+own sub-dataclasses (pipeline.sensing.config ``Pid``, ``Fusion``, ``Dropouts``) are built by keyword from it;
 the motor converts the datasheet's units (rpm → rad/s).
 """
 from __future__ import annotations
@@ -9,8 +9,9 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
+from pipeline.sensing.config import Dropouts, Fusion, Pid
 from pipeline.sensing.motor import RPM, GearMotor
-from pipeline.sensing.twin import CableModel, Dropouts, FusionTuning, PidTuning, TwinParams
+from pipeline.sensing.twin import CableModel, TwinParams
 
 
 def gear_motor(m: Mapping[str, Any]) -> GearMotor:
@@ -35,8 +36,8 @@ def twin_params(s: Mapping[str, Any], rig_cable: Mapping[str, Any]) -> TwinParam
     """The configured run of the twin (``sensors`` as a plain dict, ``rig.cable`` for the cable's E and d)."""
     c, lc = s["cable"], s["loadcell"]
     return TwinParams(
-        motor=gear_motor(s["motor"]), cable=cable_model(c, rig_cable), pid=PidTuning(**s["pid"]),
-        fusion=FusionTuning(**s["fusion"]), dropouts=Dropouts(**s["dropouts"]),
+        motor=gear_motor(s["motor"]), cable=cable_model(c, rig_cable), pid=Pid(**s["pid"]),
+        fusion=Fusion(**s["fusion"]), dropouts=Dropouts(**s["dropouts"]),
         sim_dt=s["sim_dt_s"], loop_hz=s["loop_hz"], sensor_hz=lc["rate_hz"], update_hz=s["update_hz"],
         latency_s=lc["latency_s"], lowpass_hz=lc["lowpass_hz"], homing_error_m=c["homing_error_m"],
         stiffness_error=c["stiffness_error"], feedback=s["feedback"], feedforward=s["feedforward"])

@@ -33,7 +33,7 @@ import numpy as np
 from pipeline.control.plant import PlatformModel
 from pipeline.rig.geometry import Rig
 from pipeline.rig.kinematics import cable_lengths, rotation_rpy
-from pipeline.sensing import cable
+from pipeline.sensing import cable, config
 from pipeline.sensing.complementary import Complementary, LowPass, lowpass_alpha
 from pipeline.sensing.desired import DesiredTensions
 from pipeline.sensing.dynamics import TwinDynamics
@@ -77,49 +77,6 @@ class CableModel:
 
 
 @dataclass(frozen=True)
-class Dropouts:
-    """Radio and encoder faults of the twin (probabilities per packet, value or tick; one outage window)."""
-
-    packet_loss: float          # probability a load-cell packet never arrives
-    nan_prob: float             # probability one value of an arriving packet is NaN
-    encoder_loss: float         # probability the encoder read of a tick fails
-    outage_start_s: float
-    outage_s: float             # every packet sampled in [start, start + outage) is lost
-
-
-@dataclass(frozen=True)
-class FusionTuning:
-    """Noise model of the tension estimators (kalman.py, complementary.py) and which filter is ``fused``. Field
-    names are the keys of ``sensors.fusion``."""
-
-    filter: str                         # which Kalman filter is the ``fused`` feedback (per_cable | joint)
-    process_voltage_v: float            # command change the motor model turns into σ_a (kalman.motor_accel_std)
-    offset_walk_n_per_sqrt_s: float     # N/√s
-    encoder_model_std_n: float          # N, unmodelled encoder-tension error added to the quantisation
-    dynamic_tension_std_n: float        # N, σ_d of the Gauss–Markov tension share the encoder misses (kalman.py)
-    dynamic_tension_time_s: float       # s, its correlation time T_d
-    command_accel_share: float          # β of kalman.py: share of the commands' motor acceleration added to σ_a
-    complementary_hz: float             # crossover of the complementary filter
-
-
-@dataclass(frozen=True)
-class PidTuning:
-    """``simc``: gains from the loop's delay (pid.simc_pi, τ_c = tau_c_factor · θ; K_d = K_p T_d with the
-    derivative time T_d = derivative_time_factor · θ); ``fixed``: kp, ki, kd.
-    Field names are the keys of ``sensors.pid``."""
-
-    mode: str
-    tau_c_factor: float
-    kp: float
-    ki: float
-    kd: float
-    derivative_filter_s: float
-    limit_v: float
-    reset_on_update: bool
-    derivative_time_factor: float
-
-
-@dataclass(frozen=True)
 class TwinParams:
     """Everything of one twin run except the rig and the reference: motor, cable, PID, fusion, rates (Hz), dt (s).
 
@@ -127,9 +84,9 @@ class TwinParams:
 
     motor: GearMotor
     cable: CableModel
-    pid: PidTuning
-    fusion: FusionTuning
-    dropouts: Dropouts
+    pid: config.Pid
+    fusion: config.Fusion
+    dropouts: config.Dropouts
     sim_dt: float
     loop_hz: float
     sensor_hz: float

@@ -13,7 +13,7 @@ from pipeline.sensing.desired import model_profile
 from pipeline.sensing.dynamics import TwinDynamics
 from pipeline.sensing.loadcell_model import LoadCellArray, noise_grams
 from pipeline.sensing.params import twin_params
-from pipeline.sensing.twin import Dropouts
+from pipeline.sensing.config import Dropouts
 from tests.control.conftest import params as controller_params
 from tests.motion.conftest import load_preset
 from tests.rigs import preset

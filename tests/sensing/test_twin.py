@@ -7,7 +7,8 @@ from scipy.stats import chi2
 
 from pipeline.sensing import evaluate as ev
 from pipeline.sensing import experiment as ex
-from pipeline.sensing.twin import Dropouts, simulate_twin, simulate_twins
+from pipeline.sensing.config import Dropouts
+from pipeline.sensing.twin import simulate_twin, simulate_twins
 
 
 @pytest.fixture(scope="module")
