@@ -92,7 +92,7 @@ class Setup:
     t_end: float
     scale: np.ndarray | None = None     # the forecast covariance's calibration (Forecaster.path), once measured
     twin: TwinSpec | None = None        # landing.plant twin: the hardware twin the rig runs on (None: ideal)
-    tracked: Mapping[int, Deck_] = field(default_factory=dict)   # seas already tracked (compare seas): sea_deck's
+    tracked: Mapping[int, Deck_] = field(default_factory=dict)   # the compare seas' tracked decks, for sea_deck
 
     @property
     def frames(self) -> int:
