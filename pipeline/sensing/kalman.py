@@ -288,11 +288,8 @@ class JointKalman:
         self.m = m = len(tau0)
         eye, Z = np.eye(m), np.zeros((m, m))
         self.F = np.block([[eye, dt * eye, Z], [Z, eye, Z], [Z, Z, eye]])
-        qa = np.square(params.accel_std)
         Q = np.zeros((3 * m, 3 * m))
-        Q[:m, :m] = np.diag(qa * dt**4 / 4)
-        Q[:m, m:2 * m] = Q[m:2 * m, :m] = np.diag(qa * dt**3 / 2)
-        Q[m:2 * m, m:2 * m] = np.diag(qa * dt**2)
+        Q[:2 * m, :2 * m] = np.kron(Q_discrete_white_noise(2, dt, 1.0), np.diag(np.square(params.accel_std)))
         Q[2 * m:, 2 * m:] = length_walk**2 * dt * eye
         self.H_lc = np.hstack([eye, -params.latency_s * eye, Z])
         G = np.asarray(bias_map, dtype=float)
@@ -307,10 +304,11 @@ class JointKalman:
 
     @classmethod
     def concat(cls, filters: list[JointKalman]) -> JointKalman:
-        """The filters of several runs as one batch (shared dt and latency), in their order."""
+        """The filters of several runs as one batch (shared dt, latency and command share), in their order."""
         first = filters[0]
-        if any(f.params.dt != first.params.dt or f.params.latency_s != first.params.latency_s for f in filters):
-            raise ValueError("JointKalman.concat: every filter needs the same dt and latency_s")
+        same = ("dt", "latency_s", "command_share")        # the batch steps with the first one's
+        if any(getattr(f.params, a) != getattr(first.params, a) for f in filters for a in same):
+            raise ValueError(f"JointKalman.concat: every filter needs the same {', '.join(same)}")
         out = cls.__new__(cls)
         out.params, out.m, out.F, out.H_lc, out.single = first.params, first.m, first.F, first.H_lc, False
         for name in ("x", "P", "Q", "R_enc", "G", "R_lc", "_innovation"):

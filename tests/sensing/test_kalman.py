@@ -1,6 +1,8 @@
 """The Kalman filters on data drawn from their own model: consistent NIS, better than either sensor, coasting; the
 per-cable filter's Gauss–Markov shaping state against the Ornstein–Uhlenbeck closed form and its delayed load-cell
 update against a filter that gets the same sample without latency."""
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -175,3 +177,26 @@ def test_bad_parameters_refused():
         KalmanParams(dt=DT, accel_std=np.full(8, ACC), offset_walk=WALK, encoder_std=np.full(8, ENC),
                      loadcell_std=np.full(8, LC), latency_s=LAT, dynamic_std=0.0, dynamic_time_s=DYN_T,
                      command_share=1.0)
+
+
+def test_joint_filter_s_process_noise_is_the_white_acceleration_discretisation():
+    """Q's tension block per cable: σ² [[dt⁴/4, dt³/2], [dt³/2, dt²]] (τ̈ piecewise-constant white, written out
+    here), no coupling between cables; δ's block σ_δ² dt I."""
+    p = params()
+    joint = JointKalman(p, np.full(8, 15.0), np.eye(8), np.eye(8), np.zeros(8), length_std=1.0, length_walk=WALK)
+    Q, m, q = joint.Q[0], 8, ACC**2
+    for i, j, v in ((0, 0, DT**4 / 4), (0, 1, DT**3 / 2), (1, 0, DT**3 / 2), (1, 1, DT**2)):
+        np.testing.assert_allclose(Q[i * m:(i + 1) * m, j * m:(j + 1) * m], q * v * np.eye(m), rtol=1e-12, atol=0)
+    np.testing.assert_allclose(Q[2 * m:, 2 * m:], WALK**2 * DT * np.eye(m), rtol=1e-12)
+    assert not Q[:2 * m, 2 * m:].any()
+
+
+def test_joint_filters_with_different_command_shares_do_not_batch():
+    """The batch steps with one command share (its first filter's): filters that differ in it are refused."""
+    def mk(p):
+        return JointKalman(p, np.full(8, 15.0), np.eye(8), np.eye(8), np.zeros(8), length_std=1.0, length_walk=WALK)
+
+    a, b = mk(params()), mk(replace(params(), command_share=params().command_share + 0.5))
+    assert JointKalman.concat([a, mk(params())]).x.shape == (2, 24)
+    with pytest.raises(ValueError, match="command_share"):
+        JointKalman.concat([a, b])
