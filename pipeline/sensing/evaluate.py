@@ -74,6 +74,32 @@ def hardware_scores(samples: np.ndarray, desired_at_samples: np.ndarray, pose: n
     return np.column_stack([*groups, state])
 
 
+def hardware_spans(samples: np.ndarray, desired_at_samples: np.ndarray, pose_ref: np.ndarray,
+                   upper: np.ndarray) -> np.ndarray:
+    """The NRMSE denominators of :func:`hardware_scores`' eight numbers per run, (R, 8), in their units: max − min of
+    the desired tension in force at the arrived samples per cable group (as :func:`measured_tracking`), and of the
+    reference (K, 6) per DOF (m, degrees) — the seed's normaliser, the range of the desired trajectory."""
+    want = np.where(np.isfinite(samples), desired_at_samples, np.nan)
+    groups = [np.nanmax(want[..., cols], axis=(1, 2)) - np.nanmin(want[..., cols], axis=(1, 2))
+              for cols in (~upper, upper)]
+    pose = np.ptp(pose_ref, axis=0) * np.r_[1.0, 1.0, 1.0, np.degrees(np.ones(3))]
+    return np.column_stack([*groups, np.tile(pose, (samples.shape[0], 1))])
+
+
+def motion_rms(pose: np.ndarray, home: np.ndarray) -> np.ndarray:
+    """RMS of the poses (..., K, 6) about ``home`` (6,) over the ticks, (..., 6) in m and rad (angles wrapped)."""
+    d = pose - home
+    d[..., 3:] = np.angle(np.exp(1j * d[..., 3:]))
+    return np.sqrt(np.mean(d**2, axis=-2))
+
+
+def still_nrmse_pct(pose_ref: np.ndarray, home: np.ndarray) -> np.ndarray:
+    """The NRMSE (%) per DOF of a platform that stays at ``home`` under the reference (K, 6): its RMS about home over
+    its range. A pure sine of amplitude A about home gives (A/√2)/(2A) = 1/(2√2) = 35.4 %, whatever A."""
+    span = np.ptp(pose_ref, axis=0)
+    return np.where(span > 0, 100.0 * motion_rms(pose_ref, home) / np.where(span > 0, span, 1.0), np.nan)
+
+
 def fk_pose_scores(res: TwinResult) -> dict[str, float]:
     """RMSE of the encoder (FK + elastic) pose estimate against the true pose, mm and degrees."""
     err = res.pose_fk - res.pose

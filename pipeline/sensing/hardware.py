@@ -40,7 +40,14 @@ from pipeline.rig.kinematics import cable_lengths, rotation_rpy
 from pipeline.sensing import cable
 from pipeline.sensing.complementary import lowpass_alpha
 from pipeline.sensing.dynamics import TwinDynamics
-from pipeline.sensing.evaluate import HARDWARE_KEYS, hardware_scores
+from pipeline.sensing.evaluate import (
+    HARDWARE_KEYS,
+    STATE_KEYS,
+    hardware_scores,
+    hardware_spans,
+    motion_rms,
+    still_nrmse_pct,
+)
 from pipeline.sensing.fk_estimate import ElasticFk
 from pipeline.sensing.loadcell_model import LoadCellArray
 from pipeline.sensing.pid import Pid, PidGains
@@ -232,22 +239,49 @@ def run_plant(rig: Rig, model: PlatformModel, dyn: TwinDynamics, params: Sequenc
                     sample_t=t[::sensor_every][:n_samples], completed=alive, velocity=vel, landed=landed)
 
 
-def seed_test(rig: Rig, model: PlatformModel, dyn: TwinDynamics, params: Sequence[TwinParams], loadcells: LoadCellArray,
-              profile: Callable[[float], np.ndarray], t_ref: np.ndarray, ref: np.ndarray,
-              seeds: Sequence[int], closed: Callable[[int], Desired] | None = None) -> np.ndarray:
-    """The seed's test (§4.2.4) for each parameter set and noise seed, one batched plant call: its eight numbers
-    (evaluate.HARDWARE_KEYS), (len(params), len(seeds), 8). The desired tensions are the model profile
-    ``profile(t)`` (m,), the same for every run, or with ``closed`` the callback ``closed(R)`` for the batch's R runs
-    (:func:`state_feedback`)."""
+@dataclass(frozen=True)
+class SeedScores:
+    """The seed's test per parameter set and noise seed (P, S, ·): ``rmse`` its eight numbers
+    (evaluate.HARDWARE_KEYS), ``nrmse_pct`` each over its span (evaluate.hardware_spans, the seed's normaliser),
+    ``motion_ratio`` (P, S, 6) the platform's RMS motion about home over the reference's; ``still_nrmse_pct`` (6,) the
+    NRMSE of a platform that stays at home (evaluate.still_nrmse_pct). Home is the reference's first pose (the rig
+    starts homed there)."""
+
+    rmse: np.ndarray
+    nrmse_pct: np.ndarray
+    motion_ratio: np.ndarray
+    still_nrmse_pct: np.ndarray
+
+
+def seed_scores(rig: Rig, model: PlatformModel, dyn: TwinDynamics, params: Sequence[TwinParams],
+                loadcells: LoadCellArray, profile: Callable[[float], np.ndarray], t_ref: np.ndarray, ref: np.ndarray,
+                seeds: Sequence[int], closed: Callable[[int], Desired] | None = None) -> SeedScores:
+    """The seed's test (§4.2.4) for each parameter set and noise seed, one batched plant call (:class:`SeedScores`).
+    The desired tensions are the model profile ``profile(t)`` (m,), the same for every run, or with ``closed`` the
+    callback ``closed(R)`` for the batch's R runs (:func:`state_feedback`). A run that did not complete scores inf."""
     runs = [p for p in params for _ in seeds]
     rngs = [np.random.default_rng(s) for _ in params for s in seeds]
     desired = closed(len(runs)) if closed is not None else (
         lambda t, x, *_: np.tile(profile(t), (x.shape[0], 1)))
     res = run_plant(rig, model, dyn, runs, [loadcells] * len(runs), desired, t_ref, ref, rngs)
     idx = np.clip(np.searchsorted(res.t, res.sample_t - 1e-9), 0, len(res.t) - 1)
-    scores = hardware_scores(res.samples, res.desired[:, idx], res.pose, res.pose_ref, rig.groups["upper"])
-    scores[~res.completed] = np.inf
-    return scores.reshape(len(params), len(seeds), -1)
+    upper = rig.groups["upper"]
+    scores = hardware_scores(res.samples, res.desired[:, idx], res.pose, res.pose_ref, upper)
+    nrmse = 100.0 * scores / hardware_spans(res.samples, res.desired[:, idx], res.pose_ref, upper)
+    home = res.pose_ref[0]
+    ratio = motion_rms(res.pose, home) / motion_rms(res.pose_ref, home)
+    for a in (scores, nrmse, ratio):
+        a[~res.completed] = np.inf
+    shape = (len(params), len(seeds))
+    return SeedScores(scores.reshape(*shape, -1), nrmse.reshape(*shape, -1), ratio.reshape(*shape, -1),
+                      still_nrmse_pct(res.pose_ref, home))
+
+
+def seed_test(rig: Rig, model: PlatformModel, dyn: TwinDynamics, params: Sequence[TwinParams], loadcells: LoadCellArray,
+              profile: Callable[[float], np.ndarray], t_ref: np.ndarray, ref: np.ndarray,
+              seeds: Sequence[int], closed: Callable[[int], Desired] | None = None) -> np.ndarray:
+    """The seed's eight numbers of :func:`seed_scores`, (len(params), len(seeds), 8)."""
+    return seed_scores(rig, model, dyn, params, loadcells, profile, t_ref, ref, seeds, closed).rmse
 
 
 def scaled_reference(ref: np.ndarray, home: np.ndarray, translation: float, rotation: float) -> np.ndarray:
@@ -267,19 +301,39 @@ def paper_numbers(hz: int) -> np.ndarray:
     return np.array([paper_value(rows, f"hardware.hz{hz}.{q}.ours", fitted_on="hz1") for q in HARDWARE_KEYS])
 
 
+NRMSE_NOT_GIVEN = frozenset({(1, "roll_deg")})
+"""(rate, number) pairs whose NRMSE the seed does not give (§4.2.4: "Roll 4.41°" at 1 Hz, without a percentage)."""
+
+
+def paper_nrmse(hz: int) -> np.ndarray:
+    """The seed's NRMSE (%) of its ``hz`` Hz test's eight numbers (data/paper/fusion.csv, the sensors=paper_hardware
+    rows; NaN where it gives none, :data:`NRMSE_NOT_GIVEN`)."""
+    rows = paper_rows("fusion")
+    return np.array([np.nan if (hz, q) in NRMSE_NOT_GIVEN else
+                     paper_value(rows, f"hardware.hz{hz}.{q}.nrmse_pct.ours", fitted_on="hz1") for q in HARDWARE_KEYS])
+
+
 def hardware_tests(rig: Rig, model: PlatformModel, dyn: TwinDynamics, base: TwinParams, loadcells: LoadCellArray,
                    profile: Callable[[float], np.ndarray], t_ref: np.ndarray, ref: np.ndarray, seeds: Sequence[int],
                    fitted: bool, closed: Callable[[float], Callable[[int], Desired]] | None = None) -> dict[str, Any]:
-    """The seed's two tests on the plant alone (:func:`seed_test`), means over ``seeds``, beside the seed's numbers:
-    ``hz<n>.<q>.{paper, ours, rel_err}``, and at 10 Hz whether the number is worse than at 1 Hz (``worse_than_hz1``;
-    ``paper_worse_than_hz1`` for the seed); ``fitted_on`` hz1 when the parameters were identified. ``closed(hz)``:
-    the state-feedback desired tensions at that rate (:func:`state_feedback`) instead of the profile."""
+    """The seed's two tests on the plant alone (:func:`seed_scores`), means over ``seeds``, beside the seed's numbers:
+    ``hz<n>.<q>.{paper, ours, rel_err}`` and ``hz<n>.<q>.nrmse_pct.{paper, ours}`` (NRMSE, %; paper None where the
+    seed gives none), per pose DOF also ``nrmse_pct.still`` (a platform staying at home) and ``motion_ratio`` (the
+    platform's RMS motion about home over the reference's), and at 10 Hz whether the number is worse than at 1 Hz
+    (``worse_than_hz1``; ``paper_worse_than_hz1`` for the seed); ``fitted_on`` hz1 when the parameters were identified.
+    ``closed(hz)``: the state-feedback desired tensions at that rate (:func:`state_feedback`) instead of the profile."""
     out: dict[str, Any] = {"fitted_on": "hz1" if fitted else "none", "seeds": list(seeds)}
     for hz in (1, 10):
-        ours = seed_test(rig, model, dyn, [replace(base, update_hz=float(hz), feedback="loadcell")], loadcells,
-                         profile, t_ref, ref, seeds, closed(float(hz)) if closed else None).mean(axis=1)[0]
-        out[f"hz{hz}"] = {q: {"paper": float(p), "ours": float(o), "rel_err": float(o / p - 1.0)}
-                          for q, p, o in zip(HARDWARE_KEYS, paper_numbers(hz), ours, strict=True)}
+        got = seed_scores(rig, model, dyn, [replace(base, update_hz=float(hz), feedback="loadcell")], loadcells,
+                          profile, t_ref, ref, seeds, closed(float(hz)) if closed else None)
+        ours, nrmse, ratio = (a.mean(axis=1)[0] for a in (got.rmse, got.nrmse_pct, got.motion_ratio))
+        out[f"hz{hz}"] = {q: {"paper": float(p), "ours": float(o), "rel_err": float(o / p - 1.0),
+                              "nrmse_pct": {"paper": float(pn), "ours": float(on)}}
+                          for q, p, o, pn, on in zip(HARDWARE_KEYS, paper_numbers(hz), ours, paper_nrmse(hz), nrmse,
+                                                     strict=True)}
+        for j, q in enumerate(STATE_KEYS):
+            out[f"hz{hz}"][q]["nrmse_pct"]["still"] = float(got.still_nrmse_pct[j])
+            out[f"hz{hz}"][q]["motion_ratio"] = float(ratio[j])
     for q in HARDWARE_KEYS:          # the seed found every number worse at 10 Hz than at 1 Hz
         out["hz10"][q]["worse_than_hz1"] = bool(out["hz10"][q]["ours"] > out["hz1"][q]["ours"])
         out["hz10"][q]["paper_worse_than_hz1"] = bool(out["hz10"][q]["paper"] > out["hz1"][q]["paper"])

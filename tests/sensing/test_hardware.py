@@ -10,7 +10,7 @@ from pipeline.rig.kinematics import cable_lengths, rotation_rpy
 from pipeline.sensing import cable
 from pipeline.sensing import evaluate as ev
 from pipeline.sensing.dynamics import TwinDynamics
-from pipeline.sensing.hardware import run_plant, seed_test
+from pipeline.sensing.hardware import run_plant, seed_scores, seed_test
 
 
 def _seed_loop(params):
@@ -122,6 +122,32 @@ def test_seed_test_scores_are_the_rmse_of_the_runs(rig, model, dynamics, profile
         scale = 1.0 if j < 3 else 180.0 / np.pi
         assert got[0, 0, 2 + j] == pytest.approx(scale * np.sqrt(np.mean(err[:, j] ** 2)), rel=1e-9)
     assert ev.HARDWARE_KEYS[0] == "tension_lower_n" and len(ev.HARDWARE_KEYS) == 8
+
+
+def test_seed_scores_nrmse_is_the_rmse_over_the_desired_range(rig, model, dynamics, profile, loadcells, variants,
+                                                              reference):
+    """The NRMSE of seed_scores recomputed by hand: each number over max − min of the desired tension at the arrived
+    samples of its group, or of the reference per DOF; the motion ratio from the poses about the first reference pose;
+    a still platform's NRMSE from the reference alone."""
+    t, ref = reference
+    got = seed_scores(rig, model, dynamics, variants[:1], loadcells, lambda tt: profile(tt, None, None), t, ref, [3])
+    res = run_plant(rig, model, dynamics, variants[:1], [loadcells], _desired(profile), t, ref,
+                    [np.random.default_rng(3)])
+    upper = rig.groups["upper"]
+    for g, cols in enumerate((~upper, upper)):
+        want = [res.desired[0, int(np.argmin(np.abs(res.t - ts))), i] for s, ts in enumerate(res.sample_t)
+                for i in np.flatnonzero(cols) if np.isfinite(res.samples[0, s, i])]
+        assert got.nrmse_pct[0, 0, g] == pytest.approx(100 * got.rmse[0, 0, g] / (max(want) - min(want)), rel=1e-12)
+    home = res.pose_ref[0]
+    for j in range(6):
+        scale = 1.0 if j < 3 else 180.0 / np.pi
+        span = scale * (res.pose_ref[:, j].max() - res.pose_ref[:, j].min())
+        assert got.nrmse_pct[0, 0, 2 + j] == pytest.approx(100 * got.rmse[0, 0, 2 + j] / span, rel=1e-9)
+        own, its = (np.sqrt(np.mean((x[:, j] - home[j]) ** 2)) for x in (res.pose[0], res.pose_ref))
+        assert got.motion_ratio[0, 0, j] == pytest.approx(own / its, rel=1e-9)
+        assert got.still_nrmse_pct[j] == pytest.approx(100 * its * scale / span, rel=1e-9)
+    np.testing.assert_array_equal(got.rmse, seed_test(rig, model, dynamics, variants[:1], loadcells,
+                                                      lambda tt: profile(tt, None, None), t, ref, [3]))
 
 
 def test_the_callback_reads_what_the_rig_measures(rig, model, dynamics, profile, loadcells, variants, reference):
