@@ -102,7 +102,7 @@ def test_paper_rows_resolve(short_run):
     rows = load_paper(ROOT / "data" / "paper" / "fusion.csv")
     used, skipped = comparisons(rows, m)
     hardware = sum(r.match.get("fitted_on") == "hz1" for r in rows)  # sensors=paper_hardware rows: not this run's
-    assert hardware == 16                             # its 8 fitted 1 Hz and 8 predicted 10 Hz numbers
+    assert hardware == 31       # its 8 fitted 1 Hz and 8 predicted 10 Hz numbers, the seed's 15 NRMSEs (no 1 Hz roll)
     assert len(used) == 10 and skipped == 10 + hardware  # the 10 Hz rows apply to this run, the 1 Hz rows do not
     assert all(c.status != "not computed" for c in used), [c.row.item for c in used if c.status == "not computed"]
 
@@ -139,8 +139,10 @@ def test_paper_hardware_rows_are_fitted_and_predicted(tmp_path_factory):
     m = metrics(out.parent, "fusion")
     assert m["fitted_on"] == "hz1" and m["hardware"]["fitted_on"] == "hz1"
     used, _ = comparisons(load_paper(ROOT / "data" / "paper" / "fusion.csv"), m)
-    assert len(used) == 16
-    fitted = [c for c in used if c.row.metric.startswith("hardware.hz1.")]
+    assert len(used) == 31
+    fitted = [c for c in used if c.row.metric.startswith("hardware.hz1.") and ".nrmse_pct." not in c.row.metric]
     assert len(fitted) == 8 and all(c.status == "fitted" for c in fitted)
-    assert all(c.status in ("matches", "differs") for c in used if c.row.metric.startswith("hardware.hz10."))
+    # the 10 Hz numbers and every NRMSE (the identification never saw one) are predictions, compared
+    assert all(c.status in ("matches", "differs") for c in used if c not in fitted)
+    assert sum(".nrmse_pct." in c.row.metric for c in used) == 15
     assert set(m["consistency"]) == {"per_cable", "joint"} and set(m["consistency"]["joint"]) == {"hz1", "hz10"}
