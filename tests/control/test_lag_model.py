@@ -76,6 +76,25 @@ def test_a_step_through_the_augmented_prediction_is_the_closed_form():
     np.testing.assert_allclose(np.array(tau), want, rtol=1e-12, atol=1e-10)
 
 
+@pytest.mark.parametrize("hz", [100.0, 10.0])
+def test_an_identity_actuator_model_is_the_plain_mpc(model, hz):
+    """Through an actuator model that is the identity (unit gain, a 1 µs lag, no dead time) the MPC is the plain MPC
+    (the independent reference): the augmented state, its LQR pre-stabilisation and its terminal cost change nothing
+    but the 1 µs lag's O(1e-4) share of each period's mean tension. Measured on the ideal plant, 1 s sinusoid: the
+    tensions within 1.5e-5 N (100 Hz) and 2.6e-5 N (10 Hz), S within 0.1 %."""
+    from pipeline.control.cases import at_rate
+    from pipeline.control.mpc import Mpc
+    from pipeline.control.plant import Plant
+    from pipeline.control.simulate import simulate
+    from tests.control.conftest import D0, params, sinusoid
+
+    ref, p = sinusoid(1.0), at_rate(params("mpc"), hz)
+    identity = LagModel(np.ones(D0.m), np.full(D0.m, 1e-6), 0.0)
+    plain, through = (simulate(Plant(model, 1e-3), Mpc(model, p, actuator=lag), ref, None) for lag in (None, identity))
+    assert plain.ok.all() and through.ok.all()
+    np.testing.assert_allclose(through.tau, plain.tau, rtol=0, atol=1e-4)
+
+
 @pytest.mark.slow
 def test_the_mpc_that_knows_its_actuators_tracks_through_them(model):
     """On a plant whose tensions follow the model (tests/control/lagged_plant.py: unit gain, 0.3 s lag, 42 ms dead
