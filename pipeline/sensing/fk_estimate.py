@@ -57,6 +57,14 @@ converges in 2-3; one call of the unrolled four took 0.24 ms against 1.14 ms for
 with a 1e-12 stop, the same pose to 1e-15 and tensions to 5e-13 N)."""
 
 
+NEWTON_MAX_MOVE = (0.02, 0.1)
+"""Largest move (m, rad) of the Newton solve from its start that is taken as converged: from the rigid FK the
+elastic correction is the cables' stretch (sub-mm, hundredths of a degree); from a previous estimate up to
+FK_EVERY_S = 0.05 s old (control/twin_loop.py) the platform moves a few mm and hundredths of a radian. Beyond, the
+unguarded steps have left the root's basin (measured: sensors=hardware, the plain MPC at 100 Hz, draw 4: a jump to
+−54° roll, −76° pitch in one update)."""
+
+
 class ElasticFk:
     """The rig's elastic kinematics as CasADi functions built once per rig (the caller keeps the object).
 
@@ -121,18 +129,24 @@ class ElasticFk:
         """FK pose from the encoder lengths (warm-started at the guess), corrected to elastic equilibrium.
 
         ``use_fk`` False skips the rig's FK and starts the Newton correction at the guess (a previous estimate a tick
-        ago is close enough: the twin's Newton from it lands on the FK-started root to 1e-12 N). If the FK does not
-        converge the guess is kept (``ok`` False), so a caller coasts instead of crashing."""
+        ago is close enough: the twin's Newton from it lands on the FK-started root to 1e-12 N); if that solve moves
+        further than NEWTON_MAX_MOVE it is redone from the rig's FK. If the FK does not converge, the solve starts at
+        the guess (``ok`` False); if the solve from the FK pose (or that guess) does not give a finite pose within
+        NEWTON_MAX_MOVE, its start is kept without the elastic correction (``ok`` False, tensions NaN), so a caller
+        coasts instead of crashing."""
         lengths_u = np.asarray(lengths_u, dtype=float)
-        p0, rpy0, ok = np.asarray(guess_p, dtype=float), np.asarray(guess_rpy, dtype=float), True
+        guess = np.r_[guess_p, guess_rpy].astype(float)
+        start, fk_ok = guess, True
         if use_fk:
             try:
-                p0, rpy0 = forward_kinematics(self.rig, lengths_u, guess_p, guess_rpy, grad_tol=FK_GRAD_TOL,
-                                              max_residual=FK_MAX_RESIDUAL)
+                start = np.r_[forward_kinematics(self.rig, lengths_u, guess_p, guess_rpy, grad_tol=FK_GRAD_TOL,
+                                                 max_residual=FK_MAX_RESIDUAL)]
             except ValueError:
-                ok = False
-        q, tau = self.equilibrium(lengths_u, k, wrench, p0, rpy0)
-        if not np.all(np.isfinite(q)):
-            q, ok = np.r_[guess_p, guess_rpy], False
-            tau = np.full(self.rig.m, np.nan)
-        return EncoderEstimate(q[:3], q[3:], tau, ok)
+                fk_ok = False
+        q, tau = self.equilibrium(lengths_u, k, wrench, start[:3], start[3:])
+        moved = np.abs(q - start)
+        if np.all(np.isfinite(q)) and moved[:3].max() <= NEWTON_MAX_MOVE[0] and moved[3:].max() <= NEWTON_MAX_MOVE[1]:
+            return EncoderEstimate(q[:3], q[3:], tau, fk_ok)
+        if not use_fk:
+            return self.estimate(lengths_u, k, wrench, guess_p, guess_rpy, use_fk=True)
+        return EncoderEstimate(start[:3], start[3:], np.full(self.rig.m, np.nan), False)

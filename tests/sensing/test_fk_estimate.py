@@ -43,6 +43,21 @@ def test_without_fk_newton_from_a_close_guess():
     assert np.allclose(est.tension, tau, atol=1e-3)
 
 
+def test_a_newton_that_leaves_the_basin_is_redone_from_the_fk():
+    """From a guess 40° off, the four unguarded Newton steps land far from the root (checked here, so the test can
+    fail); the estimate notices the move beyond NEWTON_MAX_MOVE, redoes it from the rig's FK and recovers the pose
+    that holds the weight (the control stage's encoder state jumped so once, to −54° roll, measured)."""
+    pose = np.r_[RIG.home, 0.07, -0.05, 0.035]
+    lu, k, tau = stretched(pose)
+    far = pose + np.r_[0.0, 0.0, 0.0, np.radians([40.0, -20.0, 40.0])]
+    raw, _ = FK.equilibrium(lu, k, gravity_wrench(RIG), far[:3], far[3:])
+    assert np.abs(raw - pose).max() > 0.5
+    est = FK.estimate(lu, k, gravity_wrench(RIG), far[:3], far[3:], use_fk=False)
+    assert est.ok
+    assert np.allclose(est.pose, pose, atol=1e-6)
+    assert np.allclose(est.tension, tau, atol=1e-3)
+
+
 def test_projector_errors_stay_in_the_null_space():
     pose = np.r_[RIG.home, 0.1, 0.05, 0.0]
     _, k, _ = stretched(pose)
