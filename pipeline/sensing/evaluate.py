@@ -39,6 +39,17 @@ def group_scores(value: np.ndarray, reference: np.ndarray, upper: np.ndarray) ->
     return out
 
 
+M_DEG = np.r_[1.0, 1.0, 1.0, np.degrees(np.ones(3))]
+"""Per pose DOF, the factor from m and rad to the reported m and degrees."""
+
+
+def pose_offset(pose: np.ndarray, base: np.ndarray) -> np.ndarray:
+    """pose − base (..., 6) with the angle differences wrapped to ±π."""
+    d = pose - base
+    d[..., 3:] = np.angle(np.exp(1j * d[..., 3:]))
+    return d
+
+
 def measured_tracking(res: TwinResult, upper: np.ndarray) -> dict[str, dict[str, float]]:
     """Load-cell samples (at their sample time) against the desired tension then in force."""
     got = np.isfinite(res.arrival_t)
@@ -48,12 +59,10 @@ def measured_tracking(res: TwinResult, upper: np.ndarray) -> dict[str, dict[str,
 
 def state_scores(res: TwinResult) -> dict[str, dict[str, float]]:
     """{"rmse": {surge_m … yaw_deg}, "nrmse_pct": {…}} of the true platform pose against the reference."""
-    err = res.pose - res.pose_ref
-    err[:, 3:] = np.angle(np.exp(1j * err[:, 3:]))
+    err = pose_offset(res.pose, res.pose_ref)
     span = np.ptp(res.pose_ref, axis=0)
     r = np.sqrt(np.mean(err**2, axis=0))
-    scale = np.r_[1.0, 1.0, 1.0, np.degrees(1.0), np.degrees(1.0), np.degrees(1.0)]
-    return {"rmse": {k: float(v * s) for k, v, s in zip(STATE_KEYS, r, scale, strict=True)},
+    return {"rmse": {k: float(v * s) for k, v, s in zip(STATE_KEYS, r, M_DEG, strict=True)},
             "nrmse_pct": {dof: float(100 * v / w) if w > 0 else float("nan")
                           for dof, v, w in zip(DOFS, r, span, strict=True)}}
 
@@ -68,9 +77,8 @@ def hardware_scores(samples: np.ndarray, desired_at_samples: np.ndarray, pose: n
     d0 = np.where(ok, d, 0.0)
     groups = [np.sqrt(np.sum(d0[..., cols] ** 2, axis=(1, 2)) / np.sum(ok[..., cols], axis=(1, 2)))
               for cols in (~upper, upper)]
-    err = pose - pose_ref[None]
-    err[..., 3:] = np.angle(np.exp(1j * err[..., 3:]))
-    state = np.sqrt(np.mean(err**2, axis=1)) * np.r_[1.0, 1.0, 1.0, np.degrees(np.ones(3))]
+    err = pose_offset(pose, pose_ref[None])
+    state = np.sqrt(np.mean(err**2, axis=1)) * M_DEG
     return np.column_stack([*groups, state])
 
 
@@ -82,15 +90,13 @@ def hardware_spans(samples: np.ndarray, desired_at_samples: np.ndarray, pose_ref
     want = np.where(np.isfinite(samples), desired_at_samples, np.nan)
     groups = [np.nanmax(want[..., cols], axis=(1, 2)) - np.nanmin(want[..., cols], axis=(1, 2))
               for cols in (~upper, upper)]
-    pose = np.ptp(pose_ref, axis=0) * np.r_[1.0, 1.0, 1.0, np.degrees(np.ones(3))]
+    pose = np.ptp(pose_ref, axis=0) * M_DEG
     return np.column_stack([*groups, np.tile(pose, (samples.shape[0], 1))])
 
 
 def motion_rms(pose: np.ndarray, home: np.ndarray) -> np.ndarray:
     """RMS of the poses (..., K, 6) about ``home`` (6,) over the ticks, (..., 6) in m and rad (angles wrapped)."""
-    d = pose - home
-    d[..., 3:] = np.angle(np.exp(1j * d[..., 3:]))
-    return np.sqrt(np.mean(d**2, axis=-2))
+    return np.sqrt(np.mean(pose_offset(pose, home) ** 2, axis=-2))
 
 
 def still_nrmse_pct(pose_ref: np.ndarray, home: np.ndarray) -> np.ndarray:
