@@ -45,7 +45,7 @@ def test_a_still_platform_under_a_sine_has_nrmse_one_over_two_root_two():
     nrmse = 100.0 * hardware_scores(nothing, nothing, still, ref, np.arange(8) < 4)[0, 2:] / hardware_spans(
         nothing, nothing, ref, np.arange(8) < 4)[0, 2:]
     np.testing.assert_allclose(nrmse, expect, rtol=1e-4)
-    # a platform following the reference at 0.3 of its motion: motion ratio 0.3, NRMSE 0.7 of the still one
+    # a platform following the reference at 0.3 of its motion: motion ratio 0.3
     follow = home + 0.3 * (ref - home)
     np.testing.assert_allclose(motion_rms(follow, home) / motion_rms(ref, home), 0.3, rtol=1e-9)
 
