@@ -56,7 +56,7 @@ the worst case's feasible % within the rig's own tension limits (2-30 N for D0),
 per-case best of the seven Table 3.2 designs (pp; :func:`min_lead`, ``Setup.seven_best``)."""
 
 INVALID = {"worst_case_pct": 0.0, "reference_infeasible_pct": 100.0, "wrench_worst_case_pct": 0.0, LEAD: -100.0}
-"""Values of a candidate that is not a cable robot (e.g. rank-deficient at home)."""
+"""Objective values of a candidate that is not a cable robot (e.g. rank-deficient at home)."""
 
 GROUPS = ("upper", "lower")
 
@@ -139,6 +139,14 @@ def params_of(design: Design, space: Space, pattern: str = "cross") -> dict[str,
     return params
 
 
+def invalid(setup: Setup, why: str) -> dict[str, Any]:
+    """:data:`INVALID` with ``why`` as its ``error`` and every per-case share 0 %, so that a refused design (a paper
+    design too) counts 0 % everywhere in every comparison, as in :func:`seven_best`."""
+    zero = [0.0] * len(setup.cases)
+    return {**INVALID, "feasible_pct": zero, "feasible_wrench_pct": zero, "worst_case_ignoring_drone_pct": 0.0,
+            "feasible_ignoring_drone_pct": zero, "error": why}
+
+
 def evaluate(design: Design, setup: Setup, name: str = "candidate") -> dict[str, Any]:
     """The objectives of one design: per-case feasible % (and within the rig's limits, and without the drone's
     volume) on setup.positions, ``setup.on_deck`` in the statics, the reference's infeasible % within
@@ -149,11 +157,11 @@ def evaluate(design: Design, setup: Setup, name: str = "candidate") -> dict[str,
     try:
         rig = design_rig(name, design, setup.base if setup.outline else unbounded(setup.base), check_builder=False)
     except RigError as exc:
-        return {**INVALID, "error": str(exc)}
+        return invalid(setup, str(exc))
     box = carried_box(rig, setup)
     why = why or (drone_route_violation(rig, design, box) if box is not None else None)
     if why is not None and setup.builder:
-        return {**INVALID, "error": why}
+        return invalid(setup, why)
     statics = loaded(rig, setup.on_deck, setup.payload_model)   # the workspace stage's drone_on_deck wrench
     shares = objectives.workspace_shares(statics, setup.positions, setup.cases, setup.frame_section, box)
     kg, t_land = setup.payload
@@ -193,7 +201,7 @@ def seven_best(setup: Setup, designs: Mapping[str, Design]) -> tuple[float, ...]
     plain = replace(setup, builder=False, outline=False, seven_best=None)
     best = np.zeros(len(setup.cases))
     for name, d in designs.items():
-        best = np.maximum(best, evaluate(d, plain, name).get("feasible_pct", best))
+        best = np.maximum(best, evaluate(d, plain, name)["feasible_pct"])
     return tuple(float(v) for v in best)
 
 

@@ -8,7 +8,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from pipeline.design import search, space, study
+from pipeline.design import compare, search, space, study
 from pipeline.design.config import DesignConfig
 from pipeline.errors import ConfigError
 from tests.design.test_search import _frozen
@@ -58,6 +58,21 @@ def test_seven_best_is_the_per_case_max_of_the_seven_and_no_rig_counts_zero():
     assert lead == pytest.approx(min(min(0.0, x - y) for x, y in zip(sa, sb, strict=True)), abs=1e-9)
     assert search.INVALID[search.LEAD] == -100.0
 
+
+def test_a_paper_design_that_is_no_rig_counts_zero_in_the_final_comparisons():
+    """study.finals compares the seven as evaluated, errors included: one that is no rig adds nothing to the best of
+    seven (0 % in every case), in the same comparison and in the one ignoring the drone's volume, instead of a
+    KeyError on its missing shares."""
+    s = setup()
+    h2 = study.paper_designs(d0())["h2"]
+    flat = space.from_choices(0.1, 0.025, 0.0, ("mid",) * 8)  # rank-deficient: no rig
+    scored = {"h2": search.evaluate(h2, s), "flat": search.evaluate(flat, s)}
+    assert "error" in scored["flat"] and scored["flat"]["feasible_pct"] == [0.0, 0.0]
+    for seven in (scored, {n: study._ignoring_drone(r) for n, r in scored.items()}):
+        verdict = compare.targets(seven, {"opt": seven["h2"]}, 5.0)
+        assert verdict["best_of_seven_per_case_pct"] == [round(v, 3) for v in seven["h2"]["feasible_pct"]]
+        assert verdict["lead_pp"] == {"opt": 0.0}
+        assert compare.held_out(seven, {"opt": seven["h2"]}, verdict["lead_pp"], 5.0)["lead_pp"] == {"opt": 0.0}
 
 def test_seven_best_scores_the_seven_as_the_final_comparison_does(monkeypatch):
     """Not refused for the builder's reasons (their decks are smaller than the drone's feet) and with their parts'
