@@ -65,6 +65,13 @@ unguarded steps have left the root's basin (measured: sensors=hardware, the plai
 −54° roll, −76° pitch in one update)."""
 
 
+def converged(q: np.ndarray, start: np.ndarray) -> np.ndarray:
+    """Per column of (6, ...) poses: finite and within NEWTON_MAX_MOVE of ``start``."""
+    moved = np.abs(q - start)
+    return np.all(np.isfinite(q), axis=0) & (moved[:3].max(axis=0) <= NEWTON_MAX_MOVE[0]) \
+        & (moved[3:].max(axis=0) <= NEWTON_MAX_MOVE[1])
+
+
 class ElasticFk:
     """The rig's elastic kinematics as CasADi functions built once per rig (the caller keeps the object).
 
@@ -110,14 +117,15 @@ class ElasticFk:
               pose: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """R runs at once, one call (columns): the Newton solve of :meth:`equilibrium` from ``pose`` (6, R) and Π of
         :meth:`projector` at its result. Returns (q (6, R), τ (m, R), Π (R, m, m), ok (R,)); where the solve did not
-        give a finite pose, q is ``pose``, τ NaN and Π taken at ``pose`` (as :meth:`estimate` keeps the guess)."""
+        give a finite pose within NEWTON_MAX_MOVE of ``pose``, q is ``pose``, τ NaN and Π taken at ``pose`` (as
+        :meth:`estimate` keeps its start)."""
         R, m = pose.shape[1], self.rig.m
         if R not in self._tracks:
             self._tracks[R] = self._track.map(R) if R > 1 else self._track
         sol, pi = self._tracks[R](pose, lengths_u, k, wrench)
         sol, pi = np.asarray(sol), np.asarray(pi).reshape(m, R, m).transpose(1, 0, 2)
         q, tau = sol[:6], sol[6:]
-        ok = np.all(np.isfinite(q), axis=0)
+        ok = converged(q, pose)
         if not ok.all():
             q, tau = np.where(ok, q, pose), np.where(ok, tau, np.nan)
             for r in np.flatnonzero(~ok):
@@ -144,8 +152,7 @@ class ElasticFk:
             except ValueError:
                 fk_ok = False
         q, tau = self.equilibrium(lengths_u, k, wrench, start[:3], start[3:])
-        moved = np.abs(q - start)
-        if np.all(np.isfinite(q)) and moved[:3].max() <= NEWTON_MAX_MOVE[0] and moved[3:].max() <= NEWTON_MAX_MOVE[1]:
+        if converged(q, start):
             return EncoderEstimate(q[:3], q[3:], tau, fk_ok)
         if not use_fk:
             return self.estimate(lengths_u, k, wrench, guess_p, guess_rpy, use_fk=True)

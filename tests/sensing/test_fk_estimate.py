@@ -58,6 +58,21 @@ def test_a_newton_that_leaves_the_basin_is_redone_from_the_fk():
     assert np.allclose(est.tension, tau, atol=1e-3)
 
 
+
+def test_the_batched_track_refuses_a_newton_that_leaves_the_basin():
+    """ElasticFk.track (the fusion twin's batched solve) from the same 40°-off start beside a close one: the far
+    column's move beyond NEWTON_MAX_MOVE is a failed solve (its start kept, τ NaN, ok False); the close one recovers
+    the pose."""
+    pose = np.r_[RIG.home, 0.07, -0.05, 0.035]
+    lu, k, tau = stretched(pose)
+    far = pose + np.r_[0.0, 0.0, 0.0, np.radians([40.0, -20.0, 40.0])]
+    close = pose + np.r_[1e-3, 0.0, 0.0, 0.0, 0.01, 0.0]
+    starts = np.c_[far, close]
+    q, t, _, ok = FK.track(np.c_[lu, lu], np.c_[k, k], np.c_[gravity_wrench(RIG), gravity_wrench(RIG)], starts)
+    assert ok.tolist() == [False, True]
+    assert np.array_equal(q[:, 0], far) and np.isnan(t[:, 0]).all()
+    assert np.allclose(q[:, 1], pose, atol=1e-6) and np.allclose(t[:, 1], tau, atol=1e-3)
+
 def test_projector_errors_stay_in_the_null_space():
     pose = np.r_[RIG.home, 0.1, 0.05, 0.0]
     _, k, _ = stretched(pose)
