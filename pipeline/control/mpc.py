@@ -271,6 +271,9 @@ class Mpc(TensionController):
         felt = np.vstack([h[1] for h in self._felt] + [self._anchor + self._xa[:m]])
         pred = np.array([np.interp(t_sample[i], ts, felt[:, i]) if new[i] else 0.0 for i in range(m)])
         self._xa[:m] += gain * np.where(new, np.asarray(measured, dtype=float) - pred, 0.0)
+        # a later sample is newer than every cable's last: the steps before the last one at or before the oldest of
+        # those are never interpolated again (the history stays a latency long, not the run's length)
+        del self._felt[:max(0, int(np.searchsorted(ts[:-1], self._sampled.min(), side="right")) - 1)]
 
     def preview(self, ref: Reference) -> None:
         """Evaluate the reference terms of the model on the control grid t₀ + k T (held after the end) at two

@@ -165,3 +165,11 @@ def test_the_load_cells_correct_the_mpc_tension_state(model):
     moved = mpc._xa[:D0.m] - after[:D0.m]
     assert moved[0] == pytest.approx(0.4 * (y2[0] - tau_hat[0]), abs=1e-12)
     np.testing.assert_array_equal(moved[1:], 0.0)
+    # every cable sampled at 0.25 s: only the 0.2 s step is still needed (0.25 s lies between it and now), the
+    # history before it is dropped and the correction is the one of the whole history
+    y3, before = np.linspace(20.0, 10.0, D0.m), mpc._xa.copy()
+    mpc.correct_actuators(0.3, np.full(D0.m, 0.25), y3, 0.4)
+    assert [h[0] for h in mpc._felt] == [0.2]
+    tau_hat = 0.5 * (felt[2] + anchor + before[:D0.m])
+    new = np.arange(D0.m) != 0                                         # cable 0 took its 0.25 s sample above
+    np.testing.assert_allclose(mpc._xa[:D0.m] - before[:D0.m], np.where(new, 0.4 * (y3 - tau_hat), 0.0), atol=1e-12)
