@@ -17,7 +17,7 @@ import numpy as np
 import pandas as pd
 
 from pipeline.engine.runner import StageContext, stage
-from pipeline.landing import figures, montecarlo, scene, twin
+from pipeline.landing import figures, montecarlo, scene, stats, twin
 from pipeline.landing.setup import build, check_view
 from pipeline.motion.params import generate
 
@@ -69,7 +69,7 @@ def run(ctx: StageContext) -> dict:
         setup, compare["calibration"] = montecarlo.calibrate(
             setup, list(range(f.calibration_seed, f.calibration_seed + f.calibration_seas)), seeds, L.processes)
     rows, detail, estimation, deck = montecarlo.run(setup, L.processes)
-    summary = montecarlo.summary(rows, list(L.policies))
+    summary = stats.summary(rows, list(L.policies))
     ctx.table("landings", pd.DataFrame(rows))
     lim = setup.limits
     ctx.figure("timeline", figures.timeline(detail, lim, np.asarray(rig.home_rpy), f"Sea {detail['seed']}"),

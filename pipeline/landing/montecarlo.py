@@ -24,11 +24,9 @@ from pipeline.landing.experiment import (
     sea_deck,
 )
 from pipeline.landing.forecast import calibration
-from pipeline.landing.stats import mean, p95, wilson
 from pipeline.rig.kinematics import wrap_angle
 
 log = logging.getLogger(__name__)
-CAUSES = ("estimation", "forecast", "tracking", "other")
 _WORKER: Worker | None = None
 
 
@@ -182,45 +180,6 @@ def estimation_errors(errors: list[dict[str, np.ndarray]], estimator: str, pnp: 
             "roll_rms_deg": None if rms[0] is None else float(rms[0]),
             "pitch_rms_deg": None if rms[1] is None else float(rms[1]), "declined_frames": int((~ok).sum())}
     return out
-
-
-def summary(rows: list[dict[str, Any]], policies: list[str]) -> dict[str, Any]:
-    """Per policy: the metrics of issue 29 (success with its 95 % Wilson interval, waits, touchdown attitude and
-    vertical velocity p95, peak tension, causes of failure, estimation error at decision)."""
-    out = {}
-    for p in policies:
-        r = [x for x in rows if x["policy"] == p]
-        n, k = len(r), sum(x["success"] for x in r)
-        lo, hi = wilson(k, n)
-        col = lambda key, rr=r: np.array([x[key] for x in rr], float)  # noqa: E731
-        att = np.degrees(np.maximum(np.abs(col("roll")), np.abs(col("pitch"))))
-        failed = [x for x in r if not x["success"]]
-        checks: dict[str, int] = {}
-        for x in failed:
-            for c in x["failed"].split(","):
-                checks[c] = checks.get(c, 0) + 1
-        out[p] = {"landings": n, "successes": int(k), "success_pct": 100.0 * k / n if n else None,
-                  "success_ci95_pct": [100.0 * lo, 100.0 * hi],
-                  "wait_mean_s": mean(col("wait_s")), "wait_p95_s": p95(col("wait_s")),
-                  "touchdown_attitude_p95_deg": p95(att), "touchdown_vz_p95_m_s": p95(np.abs(col("vz_rel"))),
-                  "peak_tension_n": float(np.nanmax(col("peak_tension"))) if np.isfinite(col("peak_tension")).any()
-                  else None,
-                  "platform_error_after_p95_deg": p95(col("platform_err_deg")),
-                  "estimation_error_at_decision_rms_deg": _rms(np.c_[col("est_err_roll_deg"),
-                                                                      col("est_err_pitch_deg")]),
-                  "predicted_success_pct": _pct(mean(col("p_decide"))),
-                  "failures_by_cause": {c: sum(x["cause"] == c for x in failed) for c in CAUSES},
-                  "failed_checks": dict(sorted(checks.items()))}
-    return out
-
-
-def _pct(p: float | None) -> float | None:
-    return None if p is None else 100.0 * p
-
-
-def _rms(e: np.ndarray) -> float | None:
-    ok = np.all(np.isfinite(e), axis=1)
-    return float(np.sqrt(np.mean(e[ok] ** 2))) if ok.any() else None
 
 
 def with_forecast(setup: Setup, kind: str) -> Setup:

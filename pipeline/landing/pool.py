@@ -1,5 +1,5 @@
 """The landings of a multirun pooled: every job's ``landings.parquet`` (one row per sea and policy) concatenated and
-summarised as one Monte Carlo (pipeline.landing.montecarlo.summary), so that ``-m landing.seed=0,25
+summarised as one Monte Carlo (pipeline.landing.stats.summary), so that ``-m landing.seed=0,25
 landing.landings=25`` gives the metrics of one run over seas 0–49. A sea in more than one job is counted once
 (the first job's rows; a sea's seed reproduces its landing) and listed."""
 from __future__ import annotations
@@ -9,7 +9,7 @@ from typing import Any
 
 import pandas as pd
 
-from pipeline.landing.montecarlo import summary
+from pipeline.landing.stats import summary
 
 TABLE = "landings.parquet"
 """The landing stage's per-landing table (stages/landing.py)."""
