@@ -99,7 +99,7 @@ def twin_case(rig: Rig, model: PlatformModel, dyn: TwinDynamics, twin: TwinParam
         make_controller(at, rig, model)
     controller.reset()
     controller.preview(ref)
-    feedback = RigFeedback(controller, model, twin, ref, source, preview_s, mocap, loadcell_gain)
+    feedback = RigFeedback(controller, model, ref, source, preview_s, mocap, loadcell_gain)
     mass = None if landing is None else (lambda t: rig.mass + (landing.mass_kg if t >= landing.time_s - 1e-12
                                                                  else 0.0))
     res = run_plant(rig, model, dyn, [replace(twin, update_hz=hz)], [loadcells], feedback, ref.t, ref.stacked, [rng],
@@ -113,7 +113,8 @@ def twin_case(rig: Rig, model: PlatformModel, dyn: TwinDynamics, twin: TwinParam
            "preview_s": preview_s, "actuator_model": lag is not None, "loadcell_gain": loadcell_gain,
            **scores(err, stick, res.tension[0], cmd, rig.tension_min, rig.tension_max, np.array(feedback.solve_us),
                     int(np.sum(~np.array(feedback.ok))), bool(res.completed[0])),
-           "state_estimate_rmse": dict(zip(DOFS, map(float, est_rmse), strict=True))}
+           "state_estimate_rmse": dict(zip(DOFS, map(float, est_rmse), strict=True)),
+           "fk_failures": feedback.fk_failures}
     return out, res
 
 

@@ -11,16 +11,17 @@ The twin (pipeline/sensing/hardware.py ``run_plant``) calls ``desired(t, x, read
   :meth:`RigFeedback.observe`): its newest delivered frame, the velocity by a line fit over its last frames;
 * ``truth``: the twin's true state (what no estimator can beat).
 
-At t = 0 (and before the first mocap frame arrives) the rig starts homed at rest at the reference's first state: the
-controller is given that state.
+At t = 0 the rig starts homed at rest at the reference's first state: the controller is given that state (and,
+before the first mocap frame arrives, the reference's state at that time).
 
 ``loadcell_gain`` L > 0 (an MPC predicting through its actuators): before each step the newest arrived load-cell
 sample (``reading.loadcell``, taken at t_s = ⌊(t − latency) f_s⌋ / f_s) corrects the MPC's tension state
 (``Mpc.correct_actuators``); 0 leaves it open loop from its own commands.
 
-``preview_s`` > 0 gives the controller the reference advanced by the actuators' identified delay d (the command
-acts d later): it is stepped at t + d on the reference there and the state x̂ + (r(t + d) − r(t)) — the present
-error carried to the reference it will meet (the fair preview baseline of issue 27, for every controller alike).
+``preview_s`` = d > 0 gives the controller the reference advanced by d, the actuators' identified delay plus lag
+(pipeline/control/cases.py): it is stepped at t + d on the reference there and the state x̂ + (r(t + d) − r(t)) —
+the present error carried to the reference it will meet (the fair preview baseline of issue 27, for every controller
+alike).
 """
 from __future__ import annotations
 
@@ -34,10 +35,8 @@ from pipeline.control.mpc import Mpc
 from pipeline.control.plant import PlatformModel
 from pipeline.control.simulate import Reference
 from pipeline.rig.geometry import Rig
-from pipeline.sensing import cable
 from pipeline.sensing.fk_estimate import ElasticFk
 from pipeline.sensing.hardware import Reading
-from pipeline.sensing.twin import TwinParams
 
 FK_EVERY_S = 0.05
 """Between updates further apart than this the estimate restarts from the rig's FK; closer, the elastic Newton
@@ -50,7 +49,6 @@ class RigFeedback:
 
     controller: TensionController
     model: PlatformModel
-    params: TwinParams
     ref: Reference
     source: str
     preview_s: float = 0.0
@@ -61,6 +59,7 @@ class RigFeedback:
     truth: list[np.ndarray] = field(default_factory=list)
     solve_us: list[float] = field(default_factory=list)
     ok: list[bool] = field(default_factory=list)
+    fk_failures: int = 0                    # encoder updates whose estimate is not ok (fk_estimate: FK or Newton)
 
     def __post_init__(self) -> None:
         self.rig: Rig = self.model.rig
@@ -87,13 +86,12 @@ class RigFeedback:
         if not self.t:
             return r[:12].copy()                                  # homed at rest at the first reference state
         last = self.estimate[-1]
-        lu = reading.lengths_u[0]
-        c = self.params.cable
-        k = cable.stiffness(lu, c.youngs_modulus, c.diameter, c.series_compliance)
+        lu, k = reading.lengths_u[0], reading.stiffness[0]
         w = np.asarray(self.model.inverse_dynamics(r[:6], r[6:12], r[12:18], self.controller.model_mass)).ravel()
         dt = t - self.t[-1]
         assert self.fk is not None
         est = self.fk.estimate(lu, k, w, last[:3], last[3:6], use_fk=dt > FK_EVERY_S)
+        self.fk_failures += not est.ok
         return np.r_[est.pose, pose_error(est.pose, last[:6]) / dt]
 
     def __call__(self, t: float, x: np.ndarray, reading: Reading) -> np.ndarray:

@@ -102,7 +102,7 @@ class TwinRig:
         controller.reset()
         controller.preview(ref)
         mocap = Mocap(self.tw.mocap, np.random.default_rng([seed, MOCAP_STREAM])) if self.tw.mocap else None
-        fb = RigFeedback(controller, self.model, self.tw.base, ref, self.tw.state_source, 0.0, mocap)
+        fb = RigFeedback(controller, self.model, ref, self.tw.state_source, 0.0, mocap)
         free, loaded = self.dyn
         load = None if payload is None else Payload(payload[0], loaded, float(self.loaded.mass), payload[1])
         res = run_plant(self.rig, self.model, free, [self.tw.base], [self.tw.loadcells], fb, ref.t, ref.stacked,

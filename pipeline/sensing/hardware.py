@@ -57,14 +57,19 @@ from pipeline.sensing.twin import TwinParams
 @dataclass(frozen=True)
 class Reading:
     """What the rig measures at one tick, per run (R, m): encoder counts; lengths_u, the unstretched cable lengths
-    the rig computes from them, L_u0 − reeled_length(counts), with L_u0 the homed lengths; loadcell_lp, the
-    low-passed load cells the PID feeds back (N); loadcell, the last sample that arrived per cable (N, NaN until
-    one has) and loadcell_t the instant it was taken (s, −inf until then; a lost sample leaves both as they were).
-    At t = 0 the counts are 0 and no sample has arrived yet (loadcell_lp NaN), L_u0 unknown yet: lengths_u is then
-    the reference's first pose's lengths (the rig starts homed there)."""
+    the rig computes from them, L̂_u0 − reeled_length(counts), with L̂_u0 the homed lengths as the rig believes them
+    (the true ones plus its homing error, σ ``cable.homing_error_m`` per cable); stiffness, the cable stiffness it
+    computes at lengths_u (N/m, eq. of sensing/cable.py ``stiffness`` times its calibration error, 1 + σ ε with σ
+    ``cable.stiffness_error``); loadcell_lp, the low-passed load cells the PID feeds back (N); loadcell, the last
+    sample that arrived per cable (N, NaN until one has) and loadcell_t the instant it was taken (s, −inf until
+    then; a lost sample leaves both as they were). At t = 0 the counts are 0 and no sample has arrived yet
+    (loadcell_lp NaN), L_u0 unknown yet: lengths_u is then the reference's first pose's lengths (the rig starts
+    homed there). The homing and calibration errors are drawn once per run from a child of its generator
+    (``Generator.spawn``), so the plant's own draws do not depend on them."""
 
     encoder: np.ndarray
     lengths_u: np.ndarray
+    stiffness: np.ndarray
     loadcell_lp: np.ndarray
     loadcell: np.ndarray
     loadcell_t: np.ndarray
@@ -148,11 +153,22 @@ def run_plant(rig: Rig, model: PlatformModel, dyn: TwinDynamics, params: Sequenc
     x0 = R_ref[0, :12]
     L0 = cable_lengths(rig, x0[:3], rotation_rpy(x0[3:6]))[0]
     nothing = np.full((R, c), np.nan)
+    beliefs = [g.spawn(1)[0] for g in rngs]
+    Lu0_error = np.stack([p.homing_error_m * b.standard_normal(c) for p, b in zip(params, beliefs, strict=True)])
+    k_gain = np.stack([1.0 + p.stiffness_error * b.standard_normal(c) for p, b in zip(params, beliefs, strict=True)])
+
+    def rig_stiffness(lengths_u: np.ndarray) -> np.ndarray:
+        """The stiffness (R, m) the rig computes at its lengths_u (R, m)."""
+        return k_gain * np.stack([cable.stiffness(lengths_u[r], p.cable.youngs_modulus, p.cable.diameter,
+                                                  p.cable.series_compliance) for r, p in enumerate(params)])
+
+    L0s = np.tile(L0, (R, 1))
     tau_d = np.asarray(desired(t[0], np.tile(x0, (R, 1)),
-                               Reading(np.zeros((R, c)), np.tile(L0, (R, 1)), nothing, nothing,
+                               Reading(np.zeros((R, c)), L0s, rig_stiffness(L0s), nothing, nothing,
                                        np.full((R, c), -np.inf))), dtype=float)
     Lu0 = np.column_stack([cable.unstretched_length(L0, tau_d[r], p.cable.youngs_modulus, p.cable.diameter,
                                                     p.cable.series_compliance) for r, p in enumerate(params)])
+    Lu0_rig = Lu0.T + Lu0_error                                                  # (R, m), what the rig believes
     z = np.tile(np.r_[x0, np.zeros(2 * c)][:, None], (1, R))
     fk = ElasticFk(rig)
     gains = [pid_gains_at(fk, p, x0, Lu0[:, r]) for r, p in enumerate(params)]
@@ -217,7 +233,8 @@ def run_plant(rig: Rig, model: PlatformModel, dyn: TwinDynamics, params: Sequenc
         counts = np.stack([m.encoder_counts(z[12:12 + c, r]) for r, m in enumerate(motors)])
         if k % update_every == 0 and k > 0:
             reeled = np.stack([m.reeled_length(counts[r]) for r, m in enumerate(motors)])
-            reading = Reading(counts, Lu0.T - reeled, lp.copy(), last.copy(), last_t.copy())
+            lu = Lu0_rig - reeled
+            reading = Reading(counts, lu, rig_stiffness(lu), lp.copy(), last.copy(), last_t.copy())
             tau_d = np.asarray(desired(t[k], z[:12].T, reading), dtype=float)
             if reset.any():
                 pid.reset(reset)

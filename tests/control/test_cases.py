@@ -115,7 +115,7 @@ def test_the_preview_carries_the_present_error_to_the_reference_ahead():
     x = np.r_[pose[500] + 1e-3, slope + 2e-3][None, :]            # at t = 0.5: a 1 mm / 2 mm/s error
     for d in (0.0, 0.3):
         rec = _Recorder()
-        fb = RigFeedback(rec, type("M", (), {"rig": None})(), None, ref, "truth", d)  # type: ignore[arg-type]
+        fb = RigFeedback(rec, type("M", (), {"rig": None})(), ref, "truth", d)  # type: ignore[arg-type]
         tau = fb(0.5, x, None)                                  # type: ignore[arg-type]
         tc, xc, rc = rec.calls[0]
         assert tau.shape == (1, 8) and tc == pytest.approx(0.5 + d)
@@ -124,6 +124,31 @@ def test_the_preview_carries_the_present_error_to_the_reference_ahead():
         np.testing.assert_allclose(xc[6:] - rc[6:12], 2e-3, atol=1e-12)
         assert fb.solve_us == [7.0] and fb.ok == [True]
 
+
+
+def test_an_encoder_estimate_that_fails_is_counted():
+    """encoder source: lengths the rig's FK cannot fit (one cable 0.2 m longer than the pose's) keep the last
+    estimate (zero velocity) and count one FK failure (metrics cases[].fk_failures); lengths of a pose do not."""
+    from pipeline.control.plant import PlatformModel
+    from pipeline.control.twin_loop import RigFeedback
+    from pipeline.rig.kinematics import cable_lengths, rotation_rpy
+    from pipeline.sensing.hardware import Reading
+    from tests.control.conftest import D0, sinusoid
+
+    ref = sinusoid(1.0)
+    rec = _Recorder()
+    fb = RigFeedback(rec, PlatformModel(D0), ref, "encoder")      # type: ignore[arg-type]
+    start = fb.at(0.0)
+    fb.t.append(0.0), fb.estimate.append(start[:12].copy()), fb.truth.append(start[:12].copy())
+    L = cable_lengths(D0, start[:3], rotation_rpy(start[3:6]))[0]
+    nan = np.full((1, D0.m), np.nan)
+    for lu, failures in ((L, 0), (L + np.r_[0.2, np.zeros(D0.m - 1)], 1)):
+        reading = Reading(np.zeros((1, D0.m)), lu[None], np.full((1, D0.m), 5e4), nan, nan,
+                          np.full((1, D0.m), -np.inf))
+        x = fb._state(0.1, None, reading, fb.at(0.1))            # type: ignore[arg-type]
+        assert fb.fk_failures == failures
+    np.testing.assert_allclose(x[:6], start[:6], atol=1e-12)
+    np.testing.assert_array_equal(x[6:], 0.0)
 
 def test_the_speed_bound_between_free_and_pinned():
     """actuator.speed_bound on a 2 s sinusoid: with the reference's own peak cable speed allowed it is followed

@@ -150,33 +150,58 @@ def test_seed_scores_nrmse_is_the_rmse_over_the_desired_range(rig, model, dynami
                                                       lambda tt: profile(tt, None, None), t, ref, [3]))
 
 
-def test_the_callback_reads_what_the_rig_measures(rig, model, dynamics, profile, loadcells, variants, reference):
-    """desired(t, x, reading): the reading's counts are the recorded encoder counts of that tick, its lengths_u the
-    homed unstretched lengths (recomputed from the first desired tensions) less the counts' mid-bin reeled length,
-    its last load-cell sample one the run recorded as arrived, the low-passed value within the arrived extremes."""
+def _read(rig, model, dynamics, profile, loadcells, p, reference):
     t, ref = reference
-    p = variants[0]
     seen = []
 
     def desired(tt, x, reading):
         seen.append((tt, x.copy(), reading))
         return np.tile(profile(tt, None, None), (x.shape[0], 1))
 
-    res = run_plant(rig, model, dynamics, [p], [loadcells], desired, t, ref, [np.random.default_rng(0)])
+    return run_plant(rig, model, dynamics, [p], [loadcells], desired, t, ref, [np.random.default_rng(0)]), seen
+
+
+@pytest.mark.parametrize("believed", ["exact", "with errors"])
+def test_the_callback_reads_what_the_rig_measures(rig, model, dynamics, profile, loadcells, variants, reference,
+                                                  believed):
+    """desired(t, x, reading): the reading's counts are the recorded encoder counts of that tick, its lengths_u the
+    homed unstretched lengths (recomputed from the first desired tensions) less the counts' mid-bin reeled length,
+    its stiffness eq. (cable.stiffness) at lengths_u, its last load-cell sample one the run recorded as arrived, the
+    low-passed value within the arrived extremes. With the homing and calibration errors (shipped: σ 0.1 mm, 3 %),
+    lengths_u is off by a constant per cable and the stiffness by a constant factor, within 5 σ, and the plant
+    itself runs the same draws as the rig that knows the truth."""
+    p = variants[0]
+    exact = replace(p, homing_error_m=0.0, stiffness_error=0.0)
+    q = exact if believed == "exact" else replace(p, homing_error_m=1e-4, stiffness_error=0.03)
+    res, seen = _read(rig, model, dynamics, profile, loadcells, q, reference)
     assert np.isnan(seen[0][2].loadcell_lp).all() and (seen[0][2].encoder == 0).all()
     x0 = res.pose_ref[0]
     np.testing.assert_allclose(seen[0][2].lengths_u[0], cable_lengths(rig, x0[:3], rotation_rpy(x0[3:6]))[0])
     Lu0 = cable.unstretched_length(cable_lengths(rig, x0[:3], rotation_rpy(x0[3:6]))[0], res.desired[0, 0],
                                    p.cable.youngs_modulus, p.cable.diameter, p.cable.series_compliance)
     arrived = res.samples[0][np.isfinite(res.samples[0]).all(axis=1)]
+    offsets, gains = [], []
     for tt, _, reading in seen[1:]:
         k = int(np.argmin(np.abs(res.t - tt)))
         np.testing.assert_array_equal(reading.encoder[0], res.encoder[0, k])
         theta = (res.encoder[0, k] + 0.5) * 2 * np.pi / p.motor.counts_per_rev     # the counts' mid-bin angle
-        np.testing.assert_allclose(reading.lengths_u[0], Lu0 - p.motor.roller_radius * theta, atol=1e-12)
+        offsets.append(reading.lengths_u[0] - (Lu0 - p.motor.roller_radius * theta))
+        gains.append(reading.stiffness[0] / cable.stiffness(reading.lengths_u[0], p.cable.youngs_modulus,
+                                                            p.cable.diameter, p.cable.series_compliance))
         assert any(np.allclose(reading.loadcell[0], a) for a in arrived)
         assert np.all(reading.loadcell_lp[0] >= arrived.min(axis=0) - 1e-9)
         assert np.all(reading.loadcell_lp[0] <= arrived.max(axis=0) + 1e-9)
+    np.testing.assert_allclose(offsets, np.tile(offsets[0], (len(offsets), 1)), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(gains, np.tile(gains[0], (len(gains), 1)), rtol=1e-12)
+    if believed == "exact":
+        np.testing.assert_allclose(offsets[0], 0.0, atol=1e-12)
+        np.testing.assert_allclose(gains[0], 1.0, rtol=1e-12)
+    else:
+        assert np.all(np.abs(offsets[0]) < 5e-4) and np.all(offsets[0] != 0.0)
+        assert np.all(np.abs(gains[0] - 1.0) < 0.15) and np.all(gains[0] != 1.0)
+        truth, _ = _read(rig, model, dynamics, profile, loadcells, exact, reference)
+        for name in ("tension", "pose", "encoder", "samples"):
+            np.testing.assert_array_equal(getattr(res, name), getattr(truth, name), err_msg=name)
 
 
 def test_a_mass_schedule_changes_the_plant_from_its_time_on(rig, model, dynamics, profile, loadcells, variants,
