@@ -22,6 +22,7 @@ from scipy.optimize import least_squares
 
 from pipeline.control.lag_model import LagModel
 from pipeline.control.plant import PlatformModel
+from pipeline.control.step_plan import FIT_S, SLEW_FACTOR  # one source: the plant group's config checks them
 from pipeline.rig.geometry import Rig
 from pipeline.rig.kinematics import cable_lengths, rotation_rpy
 from pipeline.rig.statics import gravity_wrench, min_std_tensions, null_space
@@ -32,10 +33,6 @@ from pipeline.sensing.hardware import pid_gains_at, run_plant
 from pipeline.sensing.loadcell_model import LoadCellArray
 from pipeline.sensing.twin import TwinParams
 
-SLEW_FACTOR = 4.0
-"""The large step is this many times the small one (with it the slew, if the actuators have one, shows)."""
-FIT_S = 2.0
-"""The lag is fitted over this long after the step (s)."""
 BASELINE_S = 0.1
 """The tension before the step is averaged over this long (s)."""
 SLEW_WINDOW_S = 0.05

@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING, Any, Dict, List  # noqa: UP035 (tests/reliabil
 from omegaconf import MISSING, DictConfig, OmegaConf
 
 from pipeline.control.config import TRAJECTORIES, Controller, Mpc
+from pipeline.control.step_plan import FIT_S
 from pipeline.errors import ConfigError, non_negative, positive, require
 
 if TYPE_CHECKING:
@@ -79,7 +80,7 @@ class PlantConfig:
     loadcell_gains: List[float] = MISSING  # noqa: UP006 twin: one MPC-with-actuators case per gain L in [0, 1]: its
                                           #   tension state corrected by the load cells (0: open loop from its commands)
     step_amplitude_n: float = MISSING     # twin: the desired-tension step of the actuator identification (N)
-    step_duration_s: float = MISSING      # twin: how long each step response is recorded (s)
+    step_duration_s: float = MISSING      # twin: how long each step response is recorded (s), >= step_plan.FIT_S
     yardstick_file: str = MISSING         # paper table with Table 4.2's RMSEs: S = Σ (RMSE_j / s_j)² of each case
     yardstick_trajectory: str = MISSING   # which of its Table 4.2 rows: periodic | perry_ss6_paper
 
@@ -99,6 +100,9 @@ class PlantConfig:
         require(len(gains) >= 1 and all(isinstance(g, (int, float)) and 0.0 <= g <= 1.0 for g in gains),
                 "plant.loadcell_gains", f"must be observer gains in [0, 1] (0: open loop), at least one; got {gains}")
         positive(vars(self), GROUP, "step_amplitude_n", "step_duration_s")
+        require(self.step_duration_s >= FIT_S, "plant.step_duration_s",
+                f"must be >= {FIT_S:g} s, the span the actuator fit uses after the step (step_plan.FIT_S); got "
+                f"{self.step_duration_s:g}")
         require(self.yardstick_trajectory in TRAJECTORIES, "plant.yardstick_trajectory",
                 f"must be one of {', '.join(TRAJECTORIES)} (the Table 4.2 rows); got {self.yardstick_trajectory!r}")
 

@@ -58,6 +58,20 @@ def test_the_fit_recovers_a_known_lag_and_delay():
     assert A.lag_of(model) == pytest.approx(np.median(model.delay_s) + np.median(model.time_constant_s))
 
 
+def test_a_record_of_the_fit_span_is_enough():
+    """plant.step_duration_s >= FIT_S is what the fit needs: a synthetic step test recorded exactly FIT_S (2 s) at
+    10 ms recovers d = 0.05 s, T = 0.2 s, g = 0.5 (closed form, noise-free); the config refuses less."""
+    t = np.arange(0.0, A.FIT_S + 1e-9, 0.01)
+    n = np.array([1.0, 0.8])
+    y = A.first_order(t, 0.05, 0.2, 0.5)
+    tension = np.stack([10.0 + a * n * y[:, None] for a in (2.0, 8.0)])
+    model = A.identify(A.StepTest(t, np.zeros_like(tension), tension, np.array([2.0, 8.0]), n, np.full((2, 2), 10.0)))
+    np.testing.assert_allclose(model.delay_s, 0.05, atol=1e-3)
+    np.testing.assert_allclose(model.time_constant_s, 0.2, rtol=1e-3)
+    np.testing.assert_allclose(model.gain, 0.5, rtol=1e-3)
+    assert compose_typed("plant", "twin", f"step_duration_s={A.FIT_S}").step_duration_s == A.FIT_S
+
+
 def test_an_mpc_at_a_slower_interface_keeps_whole_periods():
     mpc = params("mpc")
     at10 = C.at_rate(mpc, 10.0)
@@ -84,7 +98,10 @@ def test_the_plant_options_and_their_errors():
                           ("update_hz=[0]", "plant.update_hz"), ("loadcell_gains=[1.5]", "plant.loadcell_gains"),
                           ("loadcell_gains=[]", "plant.loadcell_gains"),
                           ("compare.mpc.horizon_s=-1", "plant.compare.mpc.horizon_s"),
-                          ("compare.es_clf_qp.kind=nope", "plant.compare.es_clf_qp.kind")):
+                          ("compare.es_clf_qp.kind=nope", "plant.compare.es_clf_qp.kind"),
+                          ("step_duration_s=0.03", "plant.step_duration_s"),     # was: ValueError, zero-size array
+                          ("step_duration_s=0.005", "plant.step_duration_s"),    # was: IndexError
+                          ("step_duration_s=1.99", "plant.step_duration_s")):    # was: fitted on 1.99 s silently
         with pytest.raises(ConfigError) as exc:
             compose_typed("plant", "twin", override)
         assert str(exc.value).startswith(f"{key}: ") and "\n" not in str(exc.value)

@@ -246,7 +246,7 @@ PLANT = Meaning(rules={"name": "str", "kind": "str choice=ideal|twin", "compare"
                        "mocap": "any", "mocap.rate_hz": "num >0", "mocap.latency_s": "num >=0",
                        "mocap.position_sigma_m": "num >=0", "mocap.rotation_sigma_rad": "num >=0",
                        "mocap.velocity_frames": "int >=2", "mocap.seed": "int >=0", "loadcell_gains": "any",
-                       "step_duration_s": "num >0", "yardstick_file": "str",
+                       "step_duration_s": "num >=2", "yardstick_file": "str",
                        "yardstick_trajectory": "str choice=periodic|perry_ss6_paper"},
                 delegated={f"compare.{k}": "controller" for k in CONTROLLER_KINDS})
 

@@ -73,7 +73,9 @@ def test_the_twin_cases_and_the_actuator_model(twin_run):
 
 @pytest.mark.parametrize("override,key", [("plant.update_hz=[30]", "plant.update_hz"),
                                           ("plant.kind=real", "plant.kind"),
-                                          ("plant.compare.mpc.horizon_s=0", "plant.compare.mpc.horizon_s")])
+                                          ("plant.compare.mpc.horizon_s=0", "plant.compare.mpc.horizon_s"),
+                                          ("plant.step_duration_s=0.03", "plant.step_duration_s"),
+                                          ("plant.step_duration_s=1.5", "plant.step_duration_s")])
 def test_bad_plant_config_is_one_line_naming_the_key(tmp_path, override, key):
     message = cli_error(*SHORT, "plant=twin", override, cache_dir=tmp_path / "cache")
     assert message.startswith(key) and "\n" not in message
