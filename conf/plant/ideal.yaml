@@ -26,7 +26,11 @@ mocap:                      # twin, state_source=mocap (pipeline/control/mocap.p
 preview: false              # twin only
 loadcell_gains: [0.0]       # twin only: an MPC-with-actuators case per observer gain, its tension state corrected by
                             #   the load cells (0: open loop from its own commands)
-step_amplitude_n: 4.0       # twin only: the actuator identification's desired-tension step (N), within 2-30 N at home
-step_duration_s: 3.0        # twin only: record of each step response (s)
+step_amplitude_n: 4.0       # twin only: the actuator identification's small desired-tension step a (N) along null(J) at
+                            #   home; the large one is 3 a (pipeline/control/step_plan.py). Checked with the config: every
+                            #   desired tension of both within 2-30 N at home (D0: τ₀ 17.27 / 14.78 N, 3 × 4 N peaks at
+                            #   28.81 N; at most 4.41 N) and a >= 3 σ of every load cell / n_i (0.654 N on both sensors
+                            #   options: σ 0.21 N)
+step_duration_s: 3.0        # twin only: record of each step response (s), >= the fit's 2 s (step_plan.FIT_S)
 yardstick_file: data/paper/control.csv   # S = Σ (RMSE_j / s_j)² with Table 4.2's RMSEs (the bound's yardstick)
 yardstick_trajectory: periodic

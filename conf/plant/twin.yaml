@@ -5,8 +5,8 @@
 # rate of update_hz (the seed's 1 Hz and 10 Hz, and a 100 Hz upgrade). The actuator model (delay, lag, gain, largest
 # rate) is identified from the twin's step responses first (metrics twin.actuator_model); every MPC also runs
 # predicting through it (pipeline/control/lag_model.py; cases "... actuators"). On sensors=paper_hardware (measured,
-# periodic): delay 0.042 s, lag 0.302 s, gain 0.312 over 2 s, largest rate 12.1 N/s at a 16 N step and linearity
-# 1.04 — its rate scales with the step: no slew limit. The fitted lag moves the true tension at most
+# periodic): delay 0.042 s, lag 0.302 s, gain 0.312 over 2 s, largest rate 8.96 N/s at a 12 N step and linearity
+# 1.02 — its rate scales with the step: no slew limit. The fitted lag moves the true tension at most
 # g (τ_max − τ_min) / T = 29.4 N/s (twin.actuator_model.realised_rate_max_n_s). The MPC's tension_rate_max of
 # 280 N/s (a limit on the COMMANDED tensions) is kept: it lets a command cross the whole range in 0.1 s, a third of
 # the lag's time constant, 9.5× the fastest the true tension can follow (its effect alone was not measured).

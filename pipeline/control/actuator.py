@@ -3,7 +3,8 @@
 The platform rests at home under the tension distribution τ₀ of its weight (eq. 1.11); at t_s the desired tensions
 step to τ₀ + a n, n the internal-force direction of null(J) (J n = 0, max_i n_i = 1, every n_i > 0: the platform's
 wrench does not change, so the response is the actuators' own), at the twin's loop rate (the step lands at t_s).
-Two amplitudes: a (delay and lag) and ``SLEW_FACTOR`` a (the slew). Per cable, the true tension's response to the
+Two amplitudes: a (delay and lag) and ``step_plan.SLEW_FACTOR`` a (the slew), each desired tension within the rig's
+[τ_min, τ_max] (pipeline/control/step_plan.py). Per cable, the true tension's response to the
 desired step Δ, y(t) = (τ(t) − τ̄₀) / Δ (τ̄₀ the tension just before the step), is fitted by least squares with a
 first-order lag plus dead time of static gain g over the first ``FIT_S`` (the PID's integral keeps creeping after it),
 
@@ -20,12 +21,12 @@ from dataclasses import dataclass, replace
 import numpy as np
 from scipy.optimize import least_squares
 
+from pipeline.control import step_plan
 from pipeline.control.lag_model import LagModel
 from pipeline.control.plant import PlatformModel
-from pipeline.control.step_plan import FIT_S, SLEW_FACTOR  # one source: the plant group's config checks them
+from pipeline.control.step_plan import FIT_S  # one source: the plant group's config checks them
 from pipeline.rig.geometry import Rig
 from pipeline.rig.kinematics import cable_lengths, rotation_rpy
-from pipeline.rig.statics import gravity_wrench, min_std_tensions, null_space
 from pipeline.sensing import cable
 from pipeline.sensing.dynamics import TwinDynamics
 from pipeline.sensing.fk_estimate import ElasticFk
@@ -91,26 +92,16 @@ def first_order(t: np.ndarray, delay: float, tc: float, gain: float) -> np.ndarr
     return gain * (1.0 - np.exp(-s / max(tc, 1e-9)))
 
 
-def internal_direction(rig: Rig, model: PlatformModel) -> np.ndarray:
-    """n (m,) in null(J) at home with every component > 0, max 1 (the projection of the ones onto null(J)).
-    ValueError if the rig has none (then no step leaves the platform's wrench unchanged)."""
-    q = np.r_[rig.home, rig.home_rpy]
-    V = null_space(np.asarray(model.structure(q))[None])[0][0]
-    n = V @ (V.T @ np.ones(rig.m))
-    if not np.all(n > 1e-6 * np.max(np.abs(n))):
-        raise ValueError(f"rig {rig.name}: no all-positive internal-force direction at home")
-    return n / np.max(n)
-
-
 def step_test(rig: Rig, model: PlatformModel, dyn: TwinDynamics, params: TwinParams, loadcells: LoadCellArray,
               amplitude: float, duration: float, seed: int, settle_s: float = 1.0) -> StepTest:
-    """Both step responses (module docstring), one batched run_plant call, the step at ``settle_s``."""
+    """Both step responses (module docstring), one batched run_plant call, the step at ``settle_s``; ConfigError
+    naming plant.step_amplitude_n if a step's desired tensions leave the rig's range or drown in the load cells'
+    noise (step_plan.check_amplitude; the config checks the same with the configured noise before any stage)."""
+    sigma = np.sqrt(loadcells.noise_n ** 2 + loadcells.resolution_n ** 2 / 12.0)   # one sample: noise, rounding
+    step_plan.check_amplitude(rig, amplitude, sigma, "the calibrated load cell's noise and quantisation")
     p = replace(params, update_hz=params.loop_hz)
     q = np.r_[rig.home, rig.home_rpy]
-    J = np.asarray(model.structure(q))
-    tau0 = min_std_tensions(J[None], gravity_wrench(rig, rig.mass)[None], rig.tension_min, rig.tension_max)[0]
-    n = internal_direction(rig, model)
-    amps = np.array([amplitude, SLEW_FACTOR * amplitude])
+    tau0, n, amps = step_plan.home_tensions(rig), step_plan.internal_direction(rig), step_plan.amplitudes(amplitude)
     t_ref = np.arange(0.0, settle_s + duration + 1e-9, p.tick)
     ref = np.tile(np.r_[q, np.zeros(12)], (len(t_ref), 1))
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Dict, List  # noqa: UP035 (tests/reliability/drawing.py keys on the typing names)
 
+import numpy as np
 from omegaconf import MISSING, DictConfig, OmegaConf
 
 from pipeline.control.config import TRAJECTORIES, Controller, Mpc
@@ -131,10 +132,18 @@ class PlantConfig:
 
     def check_twin(self, sensors: SensorsConfig, rig: Rig) -> None:
         """plant=twin across groups (before any stage): every interface rate, and with state_source=mocap its frame
-        rate, divides the twin's loop rate (sensors.loop_hz), and the rig has the seed's load cells
-        (:meth:`SensorsConfig.check_rig`)."""
+        rate, divides the twin's loop rate (sensors.loop_hz), the rig has the seed's load cells
+        (:meth:`SensorsConfig.check_rig`), and the actuator identification's steps stay
+        within the rig's tension range at home and above the configured load-cell noise (step_plan.check_amplitude;
+        the step test checks again with the calibrated load cells' quantisation added)."""
+        from pipeline.control import step_plan
+        from pipeline.sensing.loadcell_model import LoadCellArray, noise_grams
+
         loop_hz = sensors.loop_hz
         sensors.check_rig(rig, *TWIN_NEEDS)
+        lc = sensors.loadcell
+        sigma = noise_grams(np.asarray(lc.noise_sigma, dtype=float), lc.noise_unit) * LoadCellArray.gravity / 1e3
+        step_plan.check_amplitude(rig, self.step_amplitude_n, sigma, "sensors.loadcell.noise_sigma")
         rates = [("plant.update_hz", r) for r in self.update_hz]
         rates += [("plant.mocap.rate_hz", self.mocap.rate_hz)] if self.mocap_used else []
         for key, r in rates:

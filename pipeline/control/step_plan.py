@@ -13,14 +13,17 @@ from __future__ import annotations
 
 import numpy as np
 
-from pipeline.errors import require
+from pipeline.errors import ConfigError, require
 from pipeline.rig.geometry import Rig
 from pipeline.rig.kinematics import structure_matrix
 from pipeline.rig.rotation import rotation_rpy
 from pipeline.rig.statics import gravity_wrench, min_std_tensions, null_space
 
-SLEW_FACTOR = 4.0
-"""The large step is this many times the small one (with it the slew, if the actuators have one, shows)."""
+SLEW_FACTOR = 3.0
+"""The large step is this many times the small one (with it the slew, if the actuators have one, shows). 3, not 4:
+at the default 4 N a 4× step's desired tension reached 32.66 N at home on D0, above τ_max = 30 N (the twin does not
+clip desired tensions); 3× peaks at 28.81 N. The small step, and with it the identified delay, lag and gain, is
+unchanged."""
 FIT_S = 2.0
 """The lag is fitted over this long after the step (s); each step response must be recorded at least this long."""
 NOISE_SIGMAS = 3.0
@@ -58,7 +61,11 @@ def check_amplitude(rig: Rig, amplitude: float, sigma: np.ndarray, sigma_source:
     """ConfigError naming plant.step_amplitude_n (module docstring) if a step's desired tension leaves
     [τ_min, τ_max] at home, or the small step moves some cable by less than ``NOISE_SIGMAS`` σ (sigma (m,) N, the
     load cells' standard deviation, named ``sigma_source`` in the message)."""
-    tau0, n = home_tensions(rig), internal_direction(rig)
+    try:
+        n = internal_direction(rig)
+    except ValueError as exc:
+        raise ConfigError(f"{KEY}: {exc}: no identification step leaves the platform's wrench unchanged") from None
+    tau0 = home_tensions(rig)
     lo, hi = np.broadcast_to(rig.tension_min, (rig.m,)), np.broadcast_to(rig.tension_max, (rig.m,))
     big = tau0 + SLEW_FACTOR * amplitude * n
     i = int(np.argmax(big - hi))

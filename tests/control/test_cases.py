@@ -1,6 +1,7 @@
 """The comparison's pieces (pipeline/control/cases.py, actuator.py, plant_config.py): scores recomputed by hand,
 the actuator fit recovering a known lag + delay, the MPC re-gridded to an interface rate, the plant group's errors."""
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -70,6 +71,46 @@ def test_a_record_of_the_fit_span_is_enough():
     np.testing.assert_allclose(model.time_constant_s, 0.2, rtol=1e-3)
     np.testing.assert_allclose(model.gain, 0.5, rtol=1e-3)
     assert compose_typed("plant", "twin", f"step_duration_s={A.FIT_S}").step_duration_s == A.FIT_S
+
+
+def _twin(sensors):
+    """The twin of ``sensors`` on D0 with load cells of a made-up calibration line (-146.7 counts/g, as the seed's)."""
+    from pipeline.control.plant import PlatformModel
+    from pipeline.sensing.setup import twin_plant
+
+    rigcfg = compose_group("rig", "d0")
+    rig = build(rigcfg)
+    model = PlatformModel(rig)
+    cal = {"sensors": [{"id": i, "a": -146.7, "b": 2.9e5} for i in sensors.loadcell.sensor_ids]}
+    return rig, model, twin_plant(rig, model, sensors, rigcfg["cable"], cal, Path("metrics.json"), "plant.kind: twin",
+                                  "x")
+
+
+def test_the_identification_steps_stay_within_the_tension_range_and_above_the_noise():
+    """The default step test's desired tensions, as the twin recorded them, stay within [τ_min, τ_max] = [2, 30] N
+    (the 4× step had reached 32.66 N); from that record (τ₀ + a n and τ₀ + 3 a n) the largest amplitude whose
+    large step stays within 30 N, and from the configured load-cell σ (kgf) the least that moves every cable by 3 σ:
+    the config accepts just inside both and refuses just outside, naming plant.step_amplitude_n (50 N: a true
+    tension of 74.7 N had been 'identified'; 1e-9 N: a division by ~0)."""
+    sensors, twin = compose_typed("sensors", "paper_hardware"), compose_typed("plant", "twin")
+    rig, model, plant = _twin(sensors)
+    a = twin.step_amplitude_n
+    test = A.step_test(rig, model, plant.dyn, plant.base, plant.loadcells, a, twin.step_duration_s, 0)
+    assert test.desired.max() <= 30.0 and test.desired.min() >= 2.0
+    small, large = test.desired[0, -1], test.desired[1, -1]
+    k = test.amplitudes[1] / a
+    n_a = (large - small) / (k - 1.0)                 # a n per cable
+    tau0 = small - n_a
+    most = float(np.min((30.0 - tau0) / (k * n_a / a)))
+    sigma = np.asarray(sensors.loadcell.noise_sigma) * 9.80665          # kgf -> N
+    least = float(np.max(3.0 * sigma / (n_a / a)))
+    assert 0.5 < least < a < most < 5.0
+    for amp in (0.99 * most, 1.01 * least):
+        replace(twin, step_amplitude_n=amp).check_twin(sensors, rig)
+    for amp in (1.01 * most, 50.0, 0.99 * least, 1e-9):
+        with pytest.raises(ConfigError, match=r"^plant.step_amplitude_n: ") as exc:
+            replace(twin, step_amplitude_n=amp).check_twin(sensors, rig)
+        assert "\n" not in str(exc.value)
 
 
 def test_an_mpc_at_a_slower_interface_keeps_whole_periods():
