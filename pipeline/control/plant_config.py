@@ -133,7 +133,8 @@ class PlantConfig:
     def check_twin(self, sensors: SensorsConfig, rig: Rig) -> None:
         """plant=twin across groups (before any stage): every interface rate, and with state_source=mocap its frame
         rate, divides the twin's loop rate (sensors.loop_hz), the rig has the seed's load cells
-        (:meth:`SensorsConfig.check_rig`), and the actuator identification's steps stay
+        (:meth:`SensorsConfig.check_rig`), its PID is not restarted per update (sensors.pid.reset_on_update: the
+        identified actuator would hold for no rate but the loop's), and the actuator identification's steps stay
         within the rig's tension range at home and above the configured load-cell noise (step_plan.check_amplitude;
         the step test checks again with the calibrated load cells' quantisation added)."""
         from pipeline.control import step_plan
@@ -141,6 +142,11 @@ class PlantConfig:
 
         loop_hz = sensors.loop_hz
         sensors.check_rig(rig, *TWIN_NEEDS)
+        require(not sensors.pid.reset_on_update, "sensors.pid.reset_on_update",
+                "plant=twin identifies one actuator model (its step test, at the loop rate) for every plant.update_hz, "
+                "but a PID restarted at every desired-tension update is another actuator at each rate (measured: gain "
+                "1.24 / 1.11 / 0.46 at 100 / 10 / 1 Hz on sensors=hardware; on paper_hardware gain 0, the restart "
+                "drops the holding voltage): use false (the sensors stages run the ablation)")
         lc = sensors.loadcell
         sigma = noise_grams(np.asarray(lc.noise_sigma, dtype=float), lc.noise_unit) * LoadCellArray.gravity / 1e3
         step_plan.check_amplitude(rig, self.step_amplitude_n, sigma, "sensors.loadcell.noise_sigma")

@@ -113,6 +113,18 @@ def test_the_identification_steps_stay_within_the_tension_range_and_above_the_no
         assert "\n" not in str(exc.value)
 
 
+def test_a_pid_restarted_per_update_is_refused_on_the_twin():
+    """sensors.pid.reset_on_update=true: the step test (a setpoint every tick) restarts the PID integral at 100 Hz and
+    the identification collapsed silently (gain 0, linearity NaN, preview 8.65 s); the twin refuses it, naming the
+    key, in one line."""
+    sensors, twin = compose_typed("sensors", "paper_hardware"), compose_typed("plant", "twin")
+    d0 = build(compose_group("rig", "d0"))
+    twin.check_twin(sensors, d0)
+    with pytest.raises(ConfigError, match=r"^sensors.pid.reset_on_update: ") as exc:
+        twin.check_twin(replace(sensors, pid=replace(sensors.pid, reset_on_update=True)), d0)
+    assert "\n" not in str(exc.value)
+
+
 def test_an_mpc_at_a_slower_interface_keeps_whole_periods():
     mpc = params("mpc")
     at10 = C.at_rate(mpc, 10.0)

@@ -77,7 +77,8 @@ def test_the_twin_cases_and_the_actuator_model(twin_run):
                                           ("plant.step_duration_s=0.03", "plant.step_duration_s"),
                                           ("plant.step_duration_s=1.5", "plant.step_duration_s"),
                                           ("plant.step_amplitude_n=50", "plant.step_amplitude_n"),
-                                          ("plant.step_amplitude_n=1e-9", "plant.step_amplitude_n")])
+                                          ("plant.step_amplitude_n=1e-9", "plant.step_amplitude_n"),
+                                          ("sensors.pid.reset_on_update=true", "sensors.pid.reset_on_update")])
 def test_bad_plant_config_is_one_line_naming_the_key(tmp_path, override, key):
     message = cli_error(*SHORT, "plant=twin", override, cache_dir=tmp_path / "cache")
     assert message.startswith(key) and "\n" not in message
