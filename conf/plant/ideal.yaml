@@ -33,4 +33,6 @@ step_amplitude_n: 4.0       # twin only: the actuator identification's small des
                             #   options: σ 0.21 N)
 step_duration_s: 3.0        # twin only: record of each step response (s), >= the fit's 2 s (step_plan.FIT_S)
 yardstick_file: data/paper/control.csv   # S = Σ (RMSE_j / s_j)² with Table 4.2's RMSEs (the bound's yardstick)
-yardstick_trajectory: periodic
+yardstick_trajectory: periodic  # its Table 4.2 row, for every trajectory (it does not follow trajectory=); recorded in
+                                #   the control metrics (yardstick); both keys must equal bound.yardstick_* when the
+                                #   bound stage runs (S/S* on one yardstick)

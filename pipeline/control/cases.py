@@ -217,12 +217,17 @@ def comparison(pcfg: PlantConfig, own: config.Controller, own_sim: SimResult, mo
     """Every compared controller on the ideal plant (:func:`ideal_cases`), then on ``twin`` if given
     (:func:`twin_study`, the twin of ``sensors``, its draws from ``rng(sensors.seed)``, the motion capture's from
     ``rng(plant.mocap.seed, MOCAP_STREAM)``); the run's own case's plant
-    keys and ``S_at_rest``, S of a platform that never moves (what doing nothing scores)."""
+    keys, the ``yardstick`` every S and ``S_at_rest`` is on (plant.yardstick_file and _trajectory: Table 4.2's
+    RMSEs of that row, whatever the run's trajectory), and ``S_at_rest``, S of a platform that never moves (what
+    doing nothing scores)."""
     rig = model.rig
-    stick = yardstick.to_si(yardstick.load(pcfg.yardstick_file, pcfg.yardstick_trajectory,
-                                           "plant.yardstick_file")[1])
+    path, rmse = yardstick.load(pcfg.yardstick_file, pcfg.yardstick_trajectory, "plant.yardstick_file")
+    stick = yardstick.to_si(rmse)
     case = ideal_case(own_sim, ref, rig, stick, own)
     out: dict[str, Any] = {"plant": "ideal", "interface_hz": own.rate_hz, "state_source": "truth",
+                           "yardstick": {"file": pcfg.yardstick_file, "trajectory": pcfg.yardstick_trajectory,
+                                         "source": f"{path.name}: Table 4.2, {pcfg.yardstick_trajectory}",
+                                         "rmse": rmse},
                            "true_tension_violations": case["true_tension_violations"],
                            "true_tension_excess_max_n": case["true_tension_excess_max_n"]}
     cases, traces = ideal_cases(pcfg.compare, own, own_sim, rig, model, ref, landing, stick)

@@ -20,6 +20,7 @@ from pipeline.control.step_plan import FIT_S
 from pipeline.errors import ConfigError, non_negative, positive, require
 
 if TYPE_CHECKING:
+    from pipeline.control.bound_config import BoundConfig
     from pipeline.rig import Rig
     from pipeline.sensing.config import Schema as SensorsConfig
 
@@ -157,6 +158,17 @@ class PlantConfig:
             require(round(n) >= 1 and abs(n - round(n)) < 1e-9, key,
                     f"{r:g} Hz does not divide the twin's loop rate sensors.loop_hz = {loop_hz:g} Hz (e.g. 1, 10, "
                     f"{loop_hz:g})")
+
+    def check_bound(self, bound: BoundConfig) -> None:
+        """The bound stage runs beside the control stage (the report's S/S*: S of each case over the bound's S*):
+        both on one yardstick, the plant's file and Table 4.2 row equal to the bound's."""
+        from pipeline.control.yardstick import resolve
+
+        for key, same in (("yardstick_file", resolve(self.yardstick_file) == resolve(bound.yardstick_file)),
+                          ("yardstick_trajectory", self.yardstick_trajectory == bound.yardstick_trajectory)):
+            require(same, f"plant.{key}", f"{getattr(self, key)!r} differs from bound.{key} = "
+                    f"{getattr(bound, key)!r}: S/S* would divide S on one yardstick by S* on another; set both "
+                    f"(plant.{key}=… bound.{key}=…), or run without the bound stage")
 
 
 Schema = PlantConfig

@@ -41,10 +41,15 @@ def to_si(stick: dict[str, float]) -> np.ndarray:
     return s
 
 
+def resolve(file: str) -> Path:
+    """A config's yardstick file: relative to the project root unless absolute."""
+    return Path(file) if Path(file).is_absolute() else PROJECT / file
+
+
 def load(file: str, trajectory: str, key: str) -> tuple[Path, dict[str, float]]:
-    """The config's yardstick: ``file`` (relative to the project root unless absolute) and its
-    :func:`yardstick`; DataError naming the config ``key`` (e.g. ``bound.yardstick_file``) if unusable."""
-    path = Path(file) if Path(file).is_absolute() else PROJECT / file
+    """The config's yardstick: ``file`` (:func:`resolve`) and its :func:`yardstick`; DataError naming the config
+    ``key`` (e.g. ``bound.yardstick_file``) if unusable."""
+    path = resolve(file)
     try:
         return path, yardstick(path, trajectory)
     except (OSError, ValueError, KeyError) as exc:

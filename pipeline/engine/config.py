@@ -93,6 +93,8 @@ def validate(cfg: DictConfig) -> None:
 
         built["plant"].check_twin(built["sensors"], build(cast(dict[str, Any], OmegaConf.to_container(cfg.rig,
                                                                                                        resolve=True))))
+    if {"plant", "bound"} <= set(built) and (not cfg.stages or "bound" in cfg.stages):   # S/S*: one yardstick
+        built["plant"].check_bound(built["bound"])
     if "landing" in built and built["landing"].plant == "twin" and {"sensors", "plant", "rig"} <= set(built):
         from pipeline.rig.config import build
 

@@ -157,7 +157,8 @@ def control_table(run: RunInfo) -> Table | None:
     return Table(["case", "S", "S* (local optimum)", "S/S*", "tensions outside limits", "largest excess (N)",
                   "tension TV (N)", "largest step (N)", "failed solves", "solve median (µs)", "solve p99 (µs)",
                   "error"], rows,
-                 caption="S of each case from the control stage (RMSE over every plant sample, Table 4.2's yardstick), "
+                 caption="S of each case from the control stage (RMSE over every plant sample, Table 4.2's "
+                         f"{(c.get('yardstick') or {}).get('trajectory', '')} yardstick), "
                          "S* from the bound stage (— without it): the ideal plant's bound, not the twin's; on the "
                          "twin the tensions are its true ones; solve time: es_clf_qp's is the QP alone, mpc's the "
                          "whole step")

@@ -125,6 +125,22 @@ def test_a_pid_restarted_per_update_is_refused_on_the_twin():
     assert "\n" not in str(exc.value)
 
 
+def test_the_plant_and_the_bound_share_one_yardstick():
+    """S/S* divides the control stage's S (plant.yardstick_*) by the bound's S* (bound.yardstick_*): a plant
+    yardstick other than the bound's is refused, naming the plant's key; the same file by another spelling is one."""
+    from pipeline.control.yardstick import PROJECT
+
+    plant, bound = compose_typed("plant", "ideal"), compose_typed("bound", "default")
+    plant.check_bound(bound)
+    replace(plant, yardstick_file=str(PROJECT / "data/paper/control.csv")).check_bound(bound)
+    for key, value in (("yardstick_trajectory", "perry_ss6_paper"), ("yardstick_file", "data/paper/other.csv")):
+        with pytest.raises(ConfigError, match=rf"^plant.{key}: '{value}' differs from bound.{key} = ") as exc:
+            replace(plant, **{key: value}).check_bound(bound)
+        assert "\n" not in str(exc.value)
+    ship = replace(bound, yardstick_trajectory="perry_ss6_paper")
+    replace(plant, yardstick_trajectory="perry_ss6_paper").check_bound(ship)
+
+
 def test_an_mpc_at_a_slower_interface_keeps_whole_periods():
     mpc = params("mpc")
     at10 = C.at_rate(mpc, 10.0)

@@ -28,6 +28,9 @@ def test_both_controllers_on_the_ideal_plant(twin_run):
     states = pd.read_parquet(ideal_run / "states.parquet")
     err = states[[f"e_{d}" for d in DOFS]].to_numpy()
     s = yardstick_si(ROOT / "data/paper/control.csv", "periodic")
+    stick = m["yardstick"]                  # the yardstick every S of the run is on, recorded
+    assert (stick["file"], stick["trajectory"]) == ("data/paper/control.csv", "periodic")
+    np.testing.assert_allclose(yardstick_si(ROOT / stick["file"], stick["trajectory"]), s, rtol=0)
     own = m["cases"][0]
     assert own["S"] == pytest.approx(float(np.sum(np.mean(err ** 2, axis=0) / s ** 2)), rel=1e-9)
     assert own["rmse"]["heave_m"] == pytest.approx(m["rmse"]["heave_m"], rel=1e-12)
@@ -82,6 +85,20 @@ def test_the_twin_cases_and_the_actuator_model(twin_run):
 def test_bad_plant_config_is_one_line_naming_the_key(tmp_path, override, key):
     message = cli_error(*SHORT, "plant=twin", override, cache_dir=tmp_path / "cache")
     assert message.startswith(key) and "\n" not in message
+
+
+def test_a_plant_yardstick_other_than_the_bounds_is_refused_when_the_bound_runs(tmp_path):
+    """The report's S/S* mixes the two yardsticks: refused (one line naming the plant's key) when the bound stage
+    runs (named, or every stage), accepted with the control stage alone, or with both set alike."""
+    from tests.reliability import harness
+
+    ship = "plant.yardstick_trajectory=perry_ss6_paper"
+    for stages in ("stages=[control,bound]", "stages=[]"):
+        message = cli_error(stages, ship, cache_dir=tmp_path / "cache")
+        assert message.startswith("plant.yardstick_trajectory: 'perry_ss6_paper' differs from "
+                                  "bound.yardstick_trajectory = 'periodic'") and "\n" not in message
+    assert harness.outcome_of("stages=[control]", ship) is None
+    assert harness.outcome_of("stages=[control,bound]", ship, "bound.yardstick_trajectory=perry_ss6_paper") is None
 
 
 def test_a_twin_needs_a_load_cell_per_cable(tmp_path):
