@@ -12,12 +12,15 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Dict, List  # noqa: UP035 (tests/reliability/drawing.py keys on the typing names)
 
+import numpy as np
 from omegaconf import MISSING, DictConfig, OmegaConf
 
 from pipeline.control.config import TRAJECTORIES, Controller, Mpc
+from pipeline.control.step_plan import FIT_S
 from pipeline.errors import ConfigError, non_negative, positive, require
 
 if TYPE_CHECKING:
+    from pipeline.control.bound_config import BoundConfig
     from pipeline.rig import Rig
     from pipeline.sensing.config import Schema as SensorsConfig
 
@@ -79,7 +82,7 @@ class PlantConfig:
     loadcell_gains: List[float] = MISSING  # noqa: UP006 twin: one MPC-with-actuators case per gain L in [0, 1]: its
                                           #   tension state corrected by the load cells (0: open loop from its commands)
     step_amplitude_n: float = MISSING     # twin: the desired-tension step of the actuator identification (N)
-    step_duration_s: float = MISSING      # twin: how long each step response is recorded (s)
+    step_duration_s: float = MISSING      # twin: how long each step response is recorded (s), >= step_plan.FIT_S
     yardstick_file: str = MISSING         # paper table with Table 4.2's RMSEs: S = Σ (RMSE_j / s_j)² of each case
     yardstick_trajectory: str = MISSING   # which of its Table 4.2 rows: periodic | perry_ss6_paper
 
@@ -99,6 +102,9 @@ class PlantConfig:
         require(len(gains) >= 1 and all(isinstance(g, (int, float)) and 0.0 <= g <= 1.0 for g in gains),
                 "plant.loadcell_gains", f"must be observer gains in [0, 1] (0: open loop), at least one; got {gains}")
         positive(vars(self), GROUP, "step_amplitude_n", "step_duration_s")
+        require(self.step_duration_s >= FIT_S, "plant.step_duration_s",
+                f"must be >= {FIT_S:g} s, the span the actuator fit uses after the step (step_plan.FIT_S); got "
+                f"{self.step_duration_s:g}")
         require(self.yardstick_trajectory in TRAJECTORIES, "plant.yardstick_trajectory",
                 f"must be one of {', '.join(TRAJECTORIES)} (the Table 4.2 rows); got {self.yardstick_trajectory!r}")
 
@@ -127,10 +133,24 @@ class PlantConfig:
 
     def check_twin(self, sensors: SensorsConfig, rig: Rig) -> None:
         """plant=twin across groups (before any stage): every interface rate, and with state_source=mocap its frame
-        rate, divides the twin's loop rate (sensors.loop_hz), and the rig has the seed's load cells
-        (:meth:`SensorsConfig.check_rig`)."""
+        rate, divides the twin's loop rate (sensors.loop_hz), the rig has the seed's load cells
+        (:meth:`SensorsConfig.check_rig`), its PID is not restarted per update (sensors.pid.reset_on_update: the
+        identified actuator would hold for no rate but the loop's), and the actuator identification's steps stay
+        within the rig's tension range at home and above the configured load-cell noise (step_plan.check_amplitude;
+        the step test checks again with the calibrated load cells' quantisation added)."""
+        from pipeline.control import step_plan
+        from pipeline.sensing.loadcell_model import LoadCellArray, noise_grams
+
         loop_hz = sensors.loop_hz
         sensors.check_rig(rig, *TWIN_NEEDS)
+        require(not sensors.pid.reset_on_update, "sensors.pid.reset_on_update",
+                "plant=twin identifies one actuator model (its step test, at the loop rate) for every plant.update_hz, "
+                "but a PID restarted at every desired-tension update is another actuator at each rate (measured: gain "
+                "1.24 / 1.11 / 0.46 at 100 / 10 / 1 Hz on sensors=hardware; on paper_hardware gain 0, the restart "
+                "drops the holding voltage): use false (the sensors stages run the ablation)")
+        lc = sensors.loadcell
+        sigma = noise_grams(np.asarray(lc.noise_sigma, dtype=float), lc.noise_unit) * LoadCellArray.gravity / 1e3
+        step_plan.check_amplitude(rig, self.step_amplitude_n, sigma, "sensors.loadcell.noise_sigma")
         rates = [("plant.update_hz", r) for r in self.update_hz]
         rates += [("plant.mocap.rate_hz", self.mocap.rate_hz)] if self.mocap_used else []
         for key, r in rates:
@@ -138,6 +158,17 @@ class PlantConfig:
             require(round(n) >= 1 and abs(n - round(n)) < 1e-9, key,
                     f"{r:g} Hz does not divide the twin's loop rate sensors.loop_hz = {loop_hz:g} Hz (e.g. 1, 10, "
                     f"{loop_hz:g})")
+
+    def check_bound(self, bound: BoundConfig) -> None:
+        """The bound stage runs beside the control stage (the report's S/S*: S of each case over the bound's S*):
+        both on one yardstick, the plant's file and Table 4.2 row equal to the bound's."""
+        from pipeline.control.yardstick import resolve
+
+        for key, same in (("yardstick_file", resolve(self.yardstick_file) == resolve(bound.yardstick_file)),
+                          ("yardstick_trajectory", self.yardstick_trajectory == bound.yardstick_trajectory)):
+            require(same, f"plant.{key}", f"{getattr(self, key)!r} differs from bound.{key} = "
+                    f"{getattr(bound, key)!r}: S/S* would divide S on one yardstick by S* on another; set both "
+                    f"(plant.{key}=… bound.{key}=…), or run without the bound stage")
 
 
 Schema = PlantConfig

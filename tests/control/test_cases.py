@@ -1,6 +1,7 @@
 """The comparison's pieces (pipeline/control/cases.py, actuator.py, plant_config.py): scores recomputed by hand,
 the actuator fit recovering a known lag + delay, the MPC re-gridded to an interface rate, the plant group's errors."""
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -58,6 +59,88 @@ def test_the_fit_recovers_a_known_lag_and_delay():
     assert A.lag_of(model) == pytest.approx(np.median(model.delay_s) + np.median(model.time_constant_s))
 
 
+def test_a_record_of_the_fit_span_is_enough():
+    """plant.step_duration_s >= FIT_S is what the fit needs: a synthetic step test recorded exactly FIT_S (2 s) at
+    10 ms recovers d = 0.05 s, T = 0.2 s, g = 0.5 (closed form, noise-free); the config refuses less."""
+    t = np.arange(0.0, A.FIT_S + 1e-9, 0.01)
+    n = np.array([1.0, 0.8])
+    y = A.first_order(t, 0.05, 0.2, 0.5)
+    tension = np.stack([10.0 + a * n * y[:, None] for a in (2.0, 8.0)])
+    model = A.identify(A.StepTest(t, np.zeros_like(tension), tension, np.array([2.0, 8.0]), n, np.full((2, 2), 10.0)))
+    np.testing.assert_allclose(model.delay_s, 0.05, atol=1e-3)
+    np.testing.assert_allclose(model.time_constant_s, 0.2, rtol=1e-3)
+    np.testing.assert_allclose(model.gain, 0.5, rtol=1e-3)
+    assert compose_typed("plant", "twin", f"step_duration_s={A.FIT_S}").step_duration_s == A.FIT_S
+
+
+def _twin(sensors):
+    """The twin of ``sensors`` on D0 with load cells of a made-up calibration line (-146.7 counts/g, as the seed's)."""
+    from pipeline.control.plant import PlatformModel
+    from pipeline.sensing.setup import twin_plant
+
+    rigcfg = compose_group("rig", "d0")
+    rig = build(rigcfg)
+    model = PlatformModel(rig)
+    cal = {"sensors": [{"id": i, "a": -146.7, "b": 2.9e5} for i in sensors.loadcell.sensor_ids]}
+    return rig, model, twin_plant(rig, model, sensors, rigcfg["cable"], cal, Path("metrics.json"), "plant.kind: twin",
+                                  "x")
+
+
+def test_the_identification_steps_stay_within_the_tension_range_and_above_the_noise():
+    """The default step test's desired tensions, as the twin recorded them, stay within [τ_min, τ_max] = [2, 30] N
+    (the 4× step had reached 32.66 N); from that record (τ₀ + a n and τ₀ + 3 a n) the largest amplitude whose
+    large step stays within 30 N, and from the configured load-cell σ (kgf) the least that moves every cable by 3 σ:
+    the config accepts just inside both and refuses just outside, naming plant.step_amplitude_n (50 N: a true
+    tension of 74.7 N had been 'identified'; 1e-9 N: a division by ~0)."""
+    sensors, twin = compose_typed("sensors", "paper_hardware"), compose_typed("plant", "twin")
+    rig, model, plant = _twin(sensors)
+    a = twin.step_amplitude_n
+    test = A.step_test(rig, model, plant.dyn, plant.base, plant.loadcells, a, twin.step_duration_s, 0)
+    assert test.desired.max() <= 30.0 and test.desired.min() >= 2.0
+    small, large = test.desired[0, -1], test.desired[1, -1]
+    k = test.amplitudes[1] / a
+    n_a = (large - small) / (k - 1.0)                 # a n per cable
+    tau0 = small - n_a
+    most = float(np.min((30.0 - tau0) / (k * n_a / a)))
+    sigma = np.asarray(sensors.loadcell.noise_sigma) * 9.80665          # kgf -> N
+    least = float(np.max(3.0 * sigma / (n_a / a)))
+    assert 0.5 < least < a < most < 5.0
+    for amp in (0.99 * most, 1.01 * least):
+        replace(twin, step_amplitude_n=amp).check_twin(sensors, rig)
+    for amp in (1.01 * most, 50.0, 0.99 * least, 1e-9):
+        with pytest.raises(ConfigError, match=r"^plant.step_amplitude_n: ") as exc:
+            replace(twin, step_amplitude_n=amp).check_twin(sensors, rig)
+        assert "\n" not in str(exc.value)
+
+
+def test_a_pid_restarted_per_update_is_refused_on_the_twin():
+    """sensors.pid.reset_on_update=true: the step test (a setpoint every tick) restarts the PID integral at 100 Hz and
+    the identification collapsed silently (gain 0, linearity NaN, preview 8.65 s); the twin refuses it, naming the
+    key, in one line."""
+    sensors, twin = compose_typed("sensors", "paper_hardware"), compose_typed("plant", "twin")
+    d0 = build(compose_group("rig", "d0"))
+    twin.check_twin(sensors, d0)
+    with pytest.raises(ConfigError, match=r"^sensors.pid.reset_on_update: ") as exc:
+        twin.check_twin(replace(sensors, pid=replace(sensors.pid, reset_on_update=True)), d0)
+    assert "\n" not in str(exc.value)
+
+
+def test_the_plant_and_the_bound_share_one_yardstick():
+    """S/S* divides the control stage's S (plant.yardstick_*) by the bound's S* (bound.yardstick_*): a plant
+    yardstick other than the bound's is refused, naming the plant's key; the same file by another spelling is one."""
+    from pipeline.control.yardstick import PROJECT
+
+    plant, bound = compose_typed("plant", "ideal"), compose_typed("bound", "default")
+    plant.check_bound(bound)
+    replace(plant, yardstick_file=str(PROJECT / "data/paper/control.csv")).check_bound(bound)
+    for key, value in (("yardstick_trajectory", "perry_ss6_paper"), ("yardstick_file", "data/paper/other.csv")):
+        with pytest.raises(ConfigError, match=rf"^plant.{key}: '{value}' differs from bound.{key} = ") as exc:
+            replace(plant, **{key: value}).check_bound(bound)
+        assert "\n" not in str(exc.value)
+    ship = replace(bound, yardstick_trajectory="perry_ss6_paper")
+    replace(plant, yardstick_trajectory="perry_ss6_paper").check_bound(ship)
+
+
 def test_an_mpc_at_a_slower_interface_keeps_whole_periods():
     mpc = params("mpc")
     at10 = C.at_rate(mpc, 10.0)
@@ -84,7 +167,10 @@ def test_the_plant_options_and_their_errors():
                           ("update_hz=[0]", "plant.update_hz"), ("loadcell_gains=[1.5]", "plant.loadcell_gains"),
                           ("loadcell_gains=[]", "plant.loadcell_gains"),
                           ("compare.mpc.horizon_s=-1", "plant.compare.mpc.horizon_s"),
-                          ("compare.es_clf_qp.kind=nope", "plant.compare.es_clf_qp.kind")):
+                          ("compare.es_clf_qp.kind=nope", "plant.compare.es_clf_qp.kind"),
+                          ("step_duration_s=0.03", "plant.step_duration_s"),     # was: ValueError, zero-size array
+                          ("step_duration_s=0.005", "plant.step_duration_s"),    # was: IndexError
+                          ("step_duration_s=1.99", "plant.step_duration_s")):    # was: fitted on 1.99 s silently
         with pytest.raises(ConfigError) as exc:
             compose_typed("plant", "twin", override)
         assert str(exc.value).startswith(f"{key}: ") and "\n" not in str(exc.value)
