@@ -166,11 +166,12 @@ def run(setup: Setup, processes: int) -> tuple[list[dict[str, Any]], dict[str, A
 
 def estimation_errors(errors: list[dict[str, np.ndarray]], estimator: str, pnp: str) -> dict[str, Any]:
     """RMS roll and pitch error (deg) of the estimator and the PnP alternative over the frames both gave an
-    estimate on (a frame either declined is left out of both), the frames each declined."""
+    estimate on (a frame either declined is left out of both; with ``pnp`` none, the estimator's frames), the frames
+    each declined."""
     est = np.vstack([e["estimator"] for e in errors])
     alt = np.vstack([e["pnp"] for e in errors])
     ok_e, ok_p = np.all(np.isfinite(est), axis=1), np.all(np.isfinite(alt), axis=1)
-    both = ok_e & ok_p
+    both = ok_e & ok_p if pnp != "none" else ok_e     # no PnP run: its frames are all NaN, the estimator's alone
     out: dict[str, Any] = {"frames": len(est), "common_frames": int(both.sum())}
     for name, e, ok in ((estimator, est, ok_e), (pnp, alt, ok_p)):
         if name == "none":
