@@ -76,7 +76,10 @@ class GaussMarkov:
         return np.concatenate([x0[None], np.stack([e1, e2], axis=-1)], axis=0)
 
     def stationary_start(self, z: np.ndarray) -> np.ndarray:
-        """x₀ (..., 2) of the stationary distribution from standard normals z (..., 2)."""
+        """x₀ (..., 2) of the stationary distribution from standard normals z (..., 2); zero for a perfect hover
+        (std 0: Σ = 0, which has no Cholesky factor)."""
+        if self.std == 0:
+            return np.zeros(np.shape(z))
         return z @ np.linalg.cholesky(self.stationary).T
 
     def posterior(self, s_p: float, s_v: float) -> tuple[np.ndarray, np.ndarray]:

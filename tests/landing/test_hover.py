@@ -87,3 +87,20 @@ def test_paths_from_zero_plus_the_start_are_the_paths_from_the_start():
     free = np.swapaxes(gm.paths(w, np.zeros((5, 3, 2)))[..., 1], 0, 1)
     direct = np.swapaxes(gm.paths(w, x0)[..., 1], 0, 1)
     assert gm.from_start(free, x0) == pytest.approx(direct, abs=1e-15)
+
+
+def test_a_perfect_hover_has_zero_error():
+    """landing.hover.noise_m = 0: the true hover error (hover_error, which took a Cholesky factor of Σ = 0) and the
+    predictor's conditioned sample paths (the posterior of a 0.5 mm / 2 mm/s estimate, the paths from it: the pieces
+    experiment.Touchdowns uses) are all zero."""
+    from pipeline.landing.chance import sample_paths
+
+    x = hover_error(np.random.default_rng(2), np.arange(0.0, 3.0, 0.01), 0.0, TC, (4,))
+    assert x.shape == (300, 4, 3, 2) and not x.any()
+    gm = GaussMarkov(0.0, TC, 0.01)
+    K, P = gm.posterior(0.0005, 0.002)
+    assert not K.any() and not P.any()
+    rng = np.random.default_rng(3)
+    x0 = sample_paths(np.zeros(2), P, rng.standard_normal((12, 2))).reshape(4, 3, 2)
+    free = np.swapaxes(gm.paths(rng.standard_normal((100, 4, 3)), np.zeros((4, 3, 2)))[..., 1], 0, 1)
+    assert not gm.from_start(free, x0).any()
