@@ -418,8 +418,9 @@ def decide(w: Worker, d: Deck_, stream: Stream, policy: str,
     level = w.s.landing.forecast.level
     if policy == "oracle" or truth_forecast:
         for k in range(K):
-            if truth(w, d, float(stream.t[k])).prob >= level:
-                return k, 1.0, None
+            prob = truth(w, d, float(stream.t[k])).prob      # one sample, the true future: 1 or 0
+            if prob >= level:
+                return k, prob, None
         return None, np.nan, None
     fc, td = forecaster(w.s), Touchdowns(w, d.seed)
     trace = np.full((K, 2), np.nan)

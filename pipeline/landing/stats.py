@@ -16,14 +16,17 @@ Z95 = 1.959963984540054
 
 def wilson(successes: int, n: int, z: float = Z95) -> tuple[float, float]:
     """Wilson score interval of a binomial proportion (Wilson 1927):
-    (p̂ + z²/2n ± z √(p̂(1 − p̂)/n + z²/4n²)) / (1 + z²/n); (0, 1) for n = 0."""
+    (p̂ + z²/2n ± z √(p̂(1 − p̂)/n + z²/4n²)) / (1 + z²/n); (0, 1) for n = 0. The lower bound is exactly 0 at k = 0
+    and the upper exactly 1 at k = n (the formula's, up to rounding: 6.4e-18 at k = 0, n = 50)."""
     if n == 0:
         return 0.0, 1.0
     p = successes / n
     centre = p + z * z / (2 * n)
     half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
     d = 1 + z * z / n
-    return max(0.0, (centre - half) / d), min(1.0, (centre + half) / d)
+    lo = 0.0 if successes == 0 else max(0.0, (centre - half) / d)
+    hi = 1.0 if successes == n else min(1.0, (centre + half) / d)
+    return lo, hi
 
 
 def p95(values: np.ndarray) -> float | None:

@@ -26,6 +26,26 @@ def test_wilson_matches_scipy(k, n):
     assert wilson(k, n) == pytest.approx((ci.low, ci.high), abs=1e-12)
 
 
+@pytest.mark.parametrize("k, n", [(0, 50), (0, 1), (50, 50), (7, 7)])
+def test_wilson_is_exactly_0_or_1_at_the_ends(k, n):
+    """k = 0: the interval's lower end is 0 (the formula's rounding gave 6.4e-18 at n = 50); k = n: the upper is 1."""
+    lo, hi = wilson(k, n)
+    assert (lo == 0.0) if k == 0 else (hi == 1.0)
+
+
+def test_the_descent_never_dips_below_the_flare_and_climbs_only_when_fast():
+    """h(s) − h_f = Δ(1−s)²(1+2s) + vT s²(1−s) ≥ 0 on the cubic part (s = τ/T); it rises above the hover height at the
+    start iff vT > 3Δ (ḣ(s) = s (2vT − 6Δ + (6Δ − 3vT) s)/T): the touchdown-speed check's reason
+    (pipeline.control.landing)."""
+    h0, hf, T = 0.3, 0.01, 2.0
+    tau = np.linspace(0.0, T, 20001)
+    for vT_over_3d in (0.2, 1.0, 1.5, 3.0):
+        v = vT_over_3d * 3 * (h0 - hf) / T
+        h = descent_height(tau, h0, T, v, hf)[0]
+        assert h.min() >= hf - 1e-15
+        assert (h.max() > h0 + 1e-12) == (vT_over_3d > 1.0)
+
+
 @pytest.mark.parametrize("v, k, c", [(0.02, 5000.0, 30.0), (0.5, 2e4, 10.0), (0.01, 800.0, 20.0)])
 def test_gear_impulse_matches_the_damped_oscillator(v, k, c):
     num = gear_impact(v, 1.0, 0.858, k, c)
