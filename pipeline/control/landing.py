@@ -204,8 +204,9 @@ class Landing:
                 f"must be below landing.hover.altitude_m = {self.hover.altitude_m}; got {self.descent.flare_m}")
         require(self.descent.touchdown_speed_m_s * self.descent.time_s <= 3.0 * dh,
                 "landing.descent.touchdown_speed_m_s",
-                f"the cubic descent of {dh:g} m in {self.descent.time_s} s overshoots below the flare height unless "
-                f"touchdown_speed_m_s <= 3 x {dh:g} m / time = {3 * dh / self.descent.time_s:.3g}")
+                f"the cubic descent of {dh:g} m in {self.descent.time_s} s first climbs above the hover height (its "
+                f"start rate 2 v T - 6 x {dh:g} m > 0) unless touchdown_speed_m_s <= 3 x {dh:g} m / time = "
+                f"{3 * dh / self.descent.time_s:.3g}")
 
     def check_twin(self, sensors: Any, rig: Rig, plant: Any, controller: Any) -> None:
         """landing.plant=twin across groups (before any stage): the rig has the seed's load cells, the twin's PID

@@ -95,6 +95,13 @@ def test_bad_input_is_one_line_naming_the_key(override, key, tmp_path):
     assert line.startswith(f"{key}:"), line
 
 
+def test_a_touchdown_speed_that_climbs_is_refused_for_it(tmp_path):
+    """vT = 1.0 m/s x 1 s > 3 x 0.29 m: the cubic starts upwards (tests/landing/test_stats_contact.py); it never
+    dips below the flare height, which the message said."""
+    line = cli_error(*TINY, "landing.descent.touchdown_speed_m_s=1.0", cache_dir=tmp_path / "cache")
+    assert line.startswith("landing.descent.touchdown_speed_m_s:") and "climbs above the hover height" in line, line
+
+
 @pytest.mark.slow
 def test_the_landing_on_the_hardware_twin(landing_run, tmp_path_factory):
     """landing.plant=twin (sensors=paper_hardware): the same seas, the deck the twin's (not the ideal plant's), the
