@@ -16,6 +16,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.linalg import expm, solve_discrete_lyapunov, solve_toeplitz
 
+from pipeline.errors import ConfigError
+
 REFIT_FRAMES = 10
 """The online AR model is refitted every this many frames."""
 
@@ -162,10 +164,12 @@ def calibration(z: np.ndarray) -> np.ndarray:
     """The covariance scale (2, n + 1) from normalised errors z (frames, 2, n + 1): their RMS per angle and horizon
     (σ × scale is then the RMS error on those frames: normalised errors of RMS 1). Where σ = 0 on every frame (no
     normalised error: the filtered present without measurement noise) the scale is 1: it multiplies a zero σ, and a
-    NaN there would turn the path covariance's whole row NaN."""
-    if z.shape[0] == 0:
-        raise ValueError("calibration: no frame has a forecast path (the calibration record is shorter than the "
-                         "forecast's start-up and horizon)")
+    NaN there would turn the path covariance's whole row NaN. No frame at all: ConfigError naming
+    landing.forecast.ar_min_frames (the only forecaster without a path from the first frame is the online AR)."""
+    if z.shape[0] == 0:      # pipeline.landing.setup.build refuses this first (an AR wait < ar_min_frames)
+        raise ConfigError("landing.forecast.ar_min_frames: the forecast calibration has no frame with a forecast "
+                          "path (the hover's frames are fewer than the forecaster's start-up); lower it or wait "
+                          "longer (landing.hover.max_wait_s)")
     n = np.sum(np.isfinite(z), axis=0)
     return np.where(n > 0, np.sqrt(np.nansum(z * z, axis=0) / np.maximum(n, 1)), 1.0)
 

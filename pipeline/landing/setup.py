@@ -69,4 +69,11 @@ def build(L: Landing, rig: Any, controller: Any, trajectory: dict, camera: Mappi
     ship = trajectory["ship"]
     limits = scaled_limits(L.full_scale, float(ship["translation_scale"]), float(ship["rotation_scale"]))
     model = "spectral" if L.forecast.model == "auto" else L.forecast.model
-    return Setup(rig, controller, L, trajectory, hydro, cam, limits, spectral, model, t_end, twin=twin)
+    setup = Setup(rig, controller, L, trajectory, hydro, cam, limits, spectral, model, t_end, twin=twin)
+    # the online AR has a model once it has ar_min_frames frames (forecast.Forecaster.update): fewer frames in the
+    # wait and predictive never forecasts (every landing a timeout) and the calibration has no path to scale
+    require(L.forecast.model != "ar" or setup.frames >= L.forecast.ar_min_frames, "landing.forecast.ar_min_frames",
+            f"{L.forecast.ar_min_frames} frames of history before the AR fit, but the wait has only {setup.frames} "
+            f"camera frames (floor(hover.max_wait_s x {cam.rate_hz:g} Hz) + 1): predictive would never forecast; "
+            f"lower it to <= {setup.frames} or wait longer")
+    return setup

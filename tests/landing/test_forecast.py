@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from scipy.linalg import solve_discrete_lyapunov
 
+from pipeline.errors import ConfigError
 from pipeline.landing.forecast import (Forecaster, Kalman, ar_model, bands, calibration, normalised_errors, oscillators,
                                        yule_walker)
 
@@ -100,5 +101,5 @@ def test_calibration_keeps_a_zero_sigma_horizon_at_scale_one():
     """A horizon whose σ is 0 on every frame has no normalised error (NaN): its scale is 1, the others the RMS."""
     z = np.array([[[np.nan, 1.0, 3.0], [np.nan, 2.0, 0.0]], [[np.nan, 1.0, 1.0], [np.nan, 2.0, 0.0]]])
     np.testing.assert_allclose(calibration(z), [[1.0, 1.0, np.sqrt(5.0)], [1.0, 2.0, 0.0]])
-    with pytest.raises(ValueError, match="no frame"):
+    with pytest.raises(ConfigError, match="^landing.forecast.ar_min_frames: .*no frame"):
         calibration(np.empty((0, 2, 3)))

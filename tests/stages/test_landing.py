@@ -89,10 +89,21 @@ def test_mcap_scene_and_frames(landing_run):
     ("landing.plant=twin sensors.feedback=fused", "sensors.feedback"),      # the twin's loop is the load cell's PID
     ("landing.plant=twin landing.twin_update_hz=30", "landing.twin_update_hz"),   # does not divide the 100 Hz loop
     ("landing.forecast.calibration_seed=1", "landing.forecast.calibration_seed"),
+    ("landing.forecast.model=ar", "landing.forecast.ar_min_frames"),       # 41 frames in the 4 s wait, 100 needed
+    ("landing.forecast.model=ar landing.forecast.calibration_seas=0", "landing.forecast.ar_min_frames"),
+    ("landing.forecast.model=ar landing.forecast.order=20 landing.forecast.ar_min_frames=42",
+     "landing.forecast.ar_min_frames"),
 ])
 def test_bad_input_is_one_line_naming_the_key(override, key, tmp_path):
     line = cli_error(*TINY, *override.split(), cache_dir=tmp_path / "cache")
     assert line.startswith(f"{key}:"), line
+
+
+def test_an_ar_wait_shorter_than_its_history_is_refused_with_the_frame_count(tmp_path):
+    """A 4 s wait at 10 Hz is frames 0 … 40 (41, the last at exactly 4 s): ar_min_frames 42 is one too many."""
+    line = cli_error(*TINY, "landing.forecast.model=ar", "landing.forecast.order=20",
+                     "landing.forecast.ar_min_frames=42", cache_dir=tmp_path / "cache")
+    assert "only 41 camera frames" in line and "<= 41" in line, line
 
 
 def test_a_touchdown_speed_that_climbs_is_refused_for_it(tmp_path):
