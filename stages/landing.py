@@ -18,33 +18,13 @@ import pandas as pd
 
 from pipeline.engine.runner import StageContext, stage
 from pipeline.landing import figures, montecarlo, scene, stats, twin
-from pipeline.landing.setup import build, check_view
-from pipeline.motion.params import generate
+from pipeline.landing.setup import build, check_view, ship_model
 
 
 def _plain(node: Any) -> dict:
     """A typed group's config as the plain dict the physics reads."""
     out: dict = node.as_dict()
     return out
-
-
-def _ship_model(ctx: StageContext, params: dict) -> tuple[Any, tuple[np.ndarray, np.ndarray]]:
-    """(hydro folder, g, deck point) for kind ship_bem, and the spectral model: the roll and pitch response
-    amplitudes and encounter frequencies of the sea landing.forecast.spectral_seed (no phases used)."""
-    seed = ctx.cfg.landing.forecast.spectral_seed
-    k = float(params["ship"]["rotation_scale"])
-    if params["kind"] != "ship_bem":
-        comp = generate({**params, "seed": seed}).components
-        assert comp is not None
-        return None, (comp.amp[:, 3:5] * k, comp.omega_e)
-    from pipeline.ship import store
-    from pipeline.ship import trajectory as bem
-    ship = _plain(ctx.cfg.ship)
-    folder = ctx.input("hydro")
-    model = store.load(folder, float(ship["g_m_s2"]))
-    r = bem.deck_point(ship, np.asarray(ctx.metrics("hydro")["hydrostatics"]["cog_m"]))
-    comp = bem.cog_components({**params, "seed": seed}, model)
-    return (folder, float(ship["g_m_s2"]), r), (comp.amp[:, 3:5] * k, comp.omega_e)
 
 
 @stage("landing", reads=("landing", "trajectory", "ship", "rig", "controller", "camera"),
@@ -55,7 +35,9 @@ def run(ctx: StageContext) -> dict:
     start = time.perf_counter()
     L, rig = ctx.cfg.landing, ctx.cfg.rig
     params, camera = _plain(ctx.cfg.trajectory), _plain(ctx.cfg.camera)
-    hydro, spectral = _ship_model(ctx, params)
+    bem = None if params["kind"] != "ship_bem" else (
+        ctx.input("hydro"), _plain(ctx.cfg.ship), np.asarray(ctx.metrics("hydro")["hydrostatics"]["cog_m"]))
+    hydro, spectral = ship_model(params, L.forecast.spectral_seed, bem)
     tw = None if L.plant != "twin" else twin.spec(    # its rates and the rig were checked: Landing.check_twin
         ctx.cfg.sensors.as_dict(), ctx.cfg.plain["rig"]["cable"], ctx.metrics("calibration"),
         ctx.input("calibration") / "metrics.json", ctx.cfg.plant.state_source, ctx.cfg.plant.mocap, L.twin_update_hz)

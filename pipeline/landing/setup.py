@@ -14,6 +14,7 @@ from pipeline.errors import ConfigError, require
 from pipeline.landing.chance import scaled_limits
 from pipeline.landing.experiment import CONTACT_MARGIN_S, CameraSetup, Setup
 from pipeline.landing.twin import TwinSpec
+from pipeline.motion.params import generate
 from pipeline.vision.camera import camera_from_fov
 from pipeline.vision.deck import deck_from_diameter
 from pipeline.vision.render import Look
@@ -44,6 +45,30 @@ def check_view(cam: CameraSetup, L: Landing, fov_deg: list[float], max_tilt: flo
     require(h >= need, "landing.hover.altitude_m",
             f"at {h} m the markers (circle {L.markers.circle_diameter_m} m, hover error {L.hover.noise_m} m) leave "
             f"the camera's {min(fov_deg)}° field of view; hover at >= {need:.3f} m")
+
+
+def ship_model(trajectory: dict, seed: int, bem: tuple[Path, dict, np.ndarray] | None = None
+               ) -> tuple[tuple[Path, float, np.ndarray] | None, tuple[np.ndarray, np.ndarray]]:
+    """(hydro folder, g, deck point) for kind ship_bem (None for kind ship), and the spectral model: the roll and
+    pitch response amplitudes (rad, as the trajectory moves: times ship.rotation_scale) and encounter frequencies of
+    the sea ``seed`` (landing.forecast.spectral_seed; no phases used). ``bem`` (kind ship_bem): the hydro stage's
+    folder, the ship group's plain config and the CoG (m). Kind ship: the component table of
+    pipeline.motion.params.generate is already scaled (sea.components took the scale), so it is used as it is;
+    kind ship_bem: the BEM RAOs at the CoG are unscaled (pipeline.ship.trajectory.cog_components), so they are
+    scaled here as pipeline.ship.trajectory.generate scales the deck's motion."""
+    params = {**trajectory, "seed": seed}
+    if trajectory["kind"] != "ship_bem":
+        comp = generate(params).components
+        assert comp is not None
+        return None, (comp.amp[:, 3:5], comp.omega_e)
+    assert bem is not None
+    from pipeline.ship import store
+    from pipeline.ship import trajectory as bem_trajectory
+    folder, ship, cog = bem
+    g = float(ship["g_m_s2"])
+    r = bem_trajectory.deck_point(ship, np.asarray(cog, float))
+    comp = bem_trajectory.cog_components(params, store.load(folder, g))
+    return (folder, g, r), (comp.amp[:, 3:5] * float(trajectory["ship"]["rotation_scale"]), comp.omega_e)
 
 
 def build(L: Landing, rig: Any, controller: Any, trajectory: dict, camera: Mapping[str, Any],
