@@ -51,7 +51,7 @@ def run(ctx: StageContext) -> dict:
         setup, compare["calibration"] = montecarlo.calibrate(
             setup, list(range(f.calibration_seed, f.calibration_seed + f.calibration_seas)), seeds, L.processes)
     rows, detail, estimation, deck = montecarlo.run(setup, L.processes)
-    summary = stats.summary(rows, list(L.policies))
+    summary = stats.summary(rows, list(L.policies), stats.Censor.of(L.as_dict()))
     ctx.table("landings", pd.DataFrame(rows))
     lim = setup.limits
     ctx.figure("timeline", figures.timeline(detail, lim, np.asarray(rig.home_rpy), f"Sea {detail['seed']}"),

@@ -39,6 +39,7 @@ from pipeline.landing.chance import Limits, Prediction, predict, sample_paths, s
 from pipeline.landing.contact import Contact, descent_height, first_contact, gear_impact, plastic_jump, top_centre
 from pipeline.landing.forecast import Forecaster, normalised_errors
 from pipeline.landing.hover import GaussMarkov, hover_error
+from pipeline.landing.stats import CONTACT_MARGIN_S
 from pipeline.landing.twin import TwinRig, TwinSpec
 from pipeline.motion.params import from_params
 from pipeline.rig.kinematics import wrap_angle
@@ -51,8 +52,6 @@ from pipeline.vision.scene import View
 
 CHUNK = 10
 """Frames rendered at a time when a policy reads past the rendered ones."""
-CONTACT_MARGIN_S = 3.0
-"""Searched for the contact beyond the cubic part of the descent (the flare and the deck's tilt under the feet)."""
 FINE_STEP_S = 0.01
 """Grid of predictive's predicted touchdowns (the forecast's frames splined onto it)."""
 

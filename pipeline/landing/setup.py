@@ -12,7 +12,8 @@ import numpy as np
 from pipeline.control.landing import Landing
 from pipeline.errors import ConfigError, require
 from pipeline.landing.chance import scaled_limits
-from pipeline.landing.experiment import CONTACT_MARGIN_S, CameraSetup, Setup
+from pipeline.landing.experiment import CameraSetup, Setup
+from pipeline.landing.stats import CONTACT_MARGIN_S
 from pipeline.landing.twin import TwinSpec
 from pipeline.motion.params import generate
 from pipeline.vision.camera import camera_from_fov

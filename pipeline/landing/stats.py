@@ -2,6 +2,8 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -12,6 +14,40 @@ truth makes it a success, else other)."""
 
 Z95 = 1.959963984540054
 """Standard normal quantile of 0.975."""
+CONTACT_MARGIN_S = 3.0
+"""Searched for the contact beyond the cubic part of the descent (the flare and the deck's tilt under the feet)."""
+
+
+@dataclass(frozen=True)
+class Censor:
+    """What a landing that never touched down counts as in the censored wait (``wait_mean_censored_s``): the least
+    wait it could have had, so that the censored mean is a lower bound on the mean wait of a drone that always lands.
+    A timeout (no descent started within ``max_wait_s``) counts at max_wait_s + descent.time_s + flare_m /
+    touchdown_speed_m_s: had it descended at the end of the wait, its feet would reach the deck centre's height that
+    long after (``timeout_s``; the deck's tilt moves the contact by a few 0.1 s either way); a descent whose contact
+    was not found in the searched record (``record``) counts at its decision + descent.time_s + CONTACT_MARGIN_S,
+    the end of the search. All from the hover's start (``wait_s`` = contact − hover.start_s)."""
+
+    start_s: float
+    timeout_s: float
+    search_s: float
+
+    @classmethod
+    def of(cls, landing: Mapping[str, Any]) -> Censor:
+        """From the landing group's plain config (``landing.*``)."""
+        h, d = landing["hover"], landing["descent"]
+        return cls(float(h["start_s"]),
+                   float(h["max_wait_s"]) + float(d["time_s"]) + float(d["flare_m"]) / float(d["touchdown_speed_m_s"]),
+                   float(d["time_s"]) + CONTACT_MARGIN_S)
+
+    def wait(self, row: Mapping[str, Any]) -> float:
+        """The row's touchdown wait, or what it counts as when it never touched down."""
+        w = float(row["wait_s"])
+        if math.isfinite(w):
+            return w
+        if row["failed"] == "timeout":
+            return self.timeout_s
+        return float(row["t_decide"]) - self.start_s + self.search_s
 
 
 def wilson(successes: int, n: int, z: float = Z95) -> tuple[float, float]:
@@ -42,9 +78,12 @@ def mean(values: np.ndarray) -> float | None:
     return float(v.mean()) if v.size else None
 
 
-def summary(rows: list[dict[str, Any]], policies: list[str]) -> dict[str, Any]:
+def summary(rows: list[dict[str, Any]], policies: list[str], censor: Censor | None) -> dict[str, Any]:
     """Per policy: the metrics of issue 29 (success with its 95 % Wilson interval, waits, touchdown attitude and
-    vertical velocity p95, peak tension, causes of failure, estimation error at decision)."""
+    vertical velocity p95, peak tension, causes of failure, estimation error at decision). ``wait_mean_s`` and
+    ``wait_p95_s`` are over the landings that touched down (contact − hover.start_s: the wait and the descent), a
+    timeout having none; ``timeouts`` counts those, and ``wait_mean_censored_s`` is the mean over every landing with
+    each that never touched down counted as ``censor`` says (None without a censor)."""
     out = {}
     for p in policies:
         r = [x for x in rows if x["policy"] == p]
@@ -60,6 +99,8 @@ def summary(rows: list[dict[str, Any]], policies: list[str]) -> dict[str, Any]:
         out[p] = {"landings": n, "successes": int(k), "success_pct": 100.0 * k / n if n else None,
                   "success_ci95_pct": [100.0 * lo, 100.0 * hi],
                   "wait_mean_s": mean(col("wait_s")), "wait_p95_s": p95(col("wait_s")),
+                  "timeouts": sum(x["failed"] == "timeout" for x in r),
+                  "wait_mean_censored_s": float(np.mean([censor.wait(x) for x in r])) if censor and r else None,
                   "touchdown_attitude_p95_deg": p95(att), "touchdown_vz_p95_m_s": p95(np.abs(col("vz_rel"))),
                   "peak_tension_n": float(np.nanmax(col("peak_tension"))) if np.isfinite(col("peak_tension")).any()
                   else None,

@@ -14,7 +14,7 @@ from pipeline.landing.contact import (
     plastic_jump,
     top_centre,
 )
-from pipeline.landing.stats import wilson
+from pipeline.landing.stats import CONTACT_MARGIN_S, Censor, summary, wilson
 from pipeline.rig.parts import Drone, loaded
 from pipeline.rig.rotation import euler_rate_matrix, rotation_rpy
 from tests.rigs import preset
@@ -31,6 +31,22 @@ def test_wilson_is_exactly_0_or_1_at_the_ends(k, n):
     """k = 0: the interval's lower end is 0 (the formula's rounding gave 6.4e-18 at n = 50); k = n: the upper is 1."""
     lo, hi = wilson(k, n)
     assert (lo == 0.0) if k == 0 else (hi == 1.0)
+
+
+def test_the_censored_wait_counts_each_landing_that_never_touched_down_at_its_limit():
+    """Hover from 6 s, a 20 s wait, a 1 s descent to a 10 mm flare at 10 mm/s: a timeout counts 20 + 1 + 1 = 22 s, a
+    descent at 10 s whose contact was not found 4 + 1 + CONTACT_MARGIN_S; the touchdown wait over the landed only."""
+    censor = Censor.of({"hover": {"start_s": 6.0, "max_wait_s": 20.0},
+                        "descent": {"time_s": 1.0, "flare_m": 0.01, "touchdown_speed_m_s": 0.01}})
+    base = {"policy": "predictive", "roll": 0.0, "pitch": 0.0, "vz_rel": 0.0, "peak_tension": 10.0,
+            "platform_err_deg": 0.0, "est_err_roll_deg": 0.0, "est_err_pitch_deg": 0.0, "p_decide": 0.9, "cause": ""}
+    rows = [{**base, "wait_s": 3.0, "t_decide": 7.1, "failed": "", "success": True},
+            {**base, "wait_s": np.nan, "t_decide": np.nan, "failed": "timeout", "success": False, "cause": "other"},
+            {**base, "wait_s": np.nan, "t_decide": 10.0, "failed": "record", "success": False, "cause": "other"}]
+    m = summary(rows, ["predictive"], censor)["predictive"]
+    assert m["wait_mean_s"] == 3.0 and m["timeouts"] == 1
+    assert m["wait_mean_censored_s"] == pytest.approx((3.0 + 22.0 + 4.0 + 1.0 + CONTACT_MARGIN_S) / 3)
+    assert summary(rows, ["predictive"], None)["predictive"]["wait_mean_censored_s"] is None
 
 
 def test_the_descent_never_dips_below_the_flare_and_climbs_only_when_fast():
