@@ -26,7 +26,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from pipeline.engine.artifacts import load_json
-from pipeline.landing.pool import pooled
+from pipeline.landing.pool import pools
 from pipeline.report.doc import Cell, Code, Details, Document, Figure, Heading, Link, Para, Table, Tag, anchor
 from pipeline.report.paper import PAPER_DIR, Comparison, PaperRow, applies, compare, load_paper, paper_file
 from pipeline.report.run_report import STATUS_CLASS, status_counts
@@ -309,20 +309,33 @@ def stage_figure(stage: str, rows: list[PaperRow], runs: list[tuple[Job, StageRu
 
 
 # --- the document -----------------------------------------------------------------------------------
-def landing_pooled(pool: dict[str, Any]) -> list[Any]:
-    """The landing experiment's Monte Carlo pooled over the jobs (pipeline.landing.pool): one row per policy."""
-    rows = [[p, str(m["landings"]), str(m["successes"]),
-             f"{fmt(m['success_pct'])} ({fmt(m['success_ci95_pct'][0])}–{fmt(m['success_ci95_pct'][1])})",
-             fmt(m["wait_mean_s"]), fmt(m["wait_p95_s"]), fmt(m["predicted_success_pct"]),
-             ", ".join(f"{c} {n}" for c, n in m["failures_by_cause"].items() if n) or "—"]
-            for p, m in pool["policies"].items()]
-    dup = pool["duplicate_seas"]
-    return [Heading(3, "Landings pooled over the jobs", "landing-pooled"),
-            Para([f"{pool['seas']} seas from {pool['jobs']} job(s), each sea once"
-                  + (f" (in more than one job, counted once: seas {', '.join(map(str, dup))})" if dup else "")]),
-            Table(["policy", "landings", "successes", "success % (95 % Wilson)", "mean wait (s)", "p95 wait (s)",
-                   "predicted success %", "failures by cause"], rows,
-                  caption="landing: every job's landings.parquet as one Monte Carlo")]
+def landing_pooled(pooled: list[dict[str, Any]]) -> list[Any]:
+    """The landing experiment's Monte Carlos pooled over the jobs (pipeline.landing.pool.pools): per configuration
+    (the jobs differing only in the seas and the worker count), one row per policy."""
+    out: list[Any] = [Heading(3, "Landings pooled over the jobs", "landing-pooled")]
+    if len(pooled) > 1:
+        keys = ", ".join(pooled[0]["differs"])
+        out.append(Para([Tag(f"the jobs differ in more than the seas ({keys}): each configuration is pooled on its "
+                             "own, not one Monte Carlo", "warn")]))
+    for i, pool in enumerate(pooled):
+        label = ", ".join(f"{k}={v}" for k, v in pool["differs"].items())
+        rows = [[p, str(m["landings"]), str(m["successes"]),
+                 f"{fmt(m['success_pct'])} ({fmt(m['success_ci95_pct'][0])}–{fmt(m['success_ci95_pct'][1])})",
+                 fmt(m["wait_mean_s"]), fmt(m["wait_p95_s"]), str(m["timeouts"]), fmt(m["wait_mean_censored_s"]),
+                 fmt(m["predicted_success_pct"]),
+                 ", ".join(f"{c} {n}" for c, n in m["failures_by_cause"].items() if n) or "—"]
+                for p, m in pool["policies"].items()]
+        dup = pool["duplicate_seas"]
+        if label:
+            out.append(Heading(4, label, f"landing-pooled-{i}"))
+        out += [Para([f"{pool['seas']} seas from {pool['jobs']} job(s), each sea once"
+                      + (f" (in more than one job, counted once: seas {', '.join(map(str, dup))})" if dup else "")]),
+                Table(["policy", "landings", "successes", "success % (95 % Wilson)",
+                       "mean wait, landed (s)", "p95 wait, landed (s)", "timeouts", "mean wait, censored (s)",
+                       "predicted success %", "failures by cause"], rows,
+                      caption="landing: the jobs' landings.parquet as one Monte Carlo"
+                      + (f" ({label})" if label else ""))]
+    return out
 
 
 def jobs_table(sweep: Sweep, swept: list[str]) -> Table:
@@ -397,7 +410,7 @@ def build_sweep_document(sweep: Sweep, paper_dir: Path, plots_dir: Path) -> tupl
             summary["pivots"].append({"stage": stage, "source": p.source, "columns": p.columns,
                                       "cells": len(p.paper), "computed": len(comps)})
         if stage == "landing":
-            summary["landing"] = pooled([st.dir for _, st in runs])
+            summary["landing"] = pools([st.dir for _, st in runs])
             doc.add(*landing_pooled(summary["landing"]))
         doc.add(stage_table(stage, rows, runs, labels))
         fig = stage_figure(stage, rows, runs, labels, plots_dir / f"{anchor(stage)}_jobs.png")
