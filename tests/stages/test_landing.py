@@ -28,6 +28,9 @@ def test_metrics_contract(landing_run):
         assert p["landings"] == 2
         assert set(p["failures_by_cause"]) == {"estimation", "forecast", "tracking", "other"}
         assert sum(p["failures_by_cause"].values()) == p["landings"] - p["successes"]
+        assert 0 <= p["timeouts"] <= p["landings"] - p["successes"]
+        if p["timeouts"] == 0 and p["wait_mean_s"] is not None:    # every landing touched down: the same mean
+            assert p["wait_mean_censored_s"] == pytest.approx(p["wait_mean_s"])
         lo, hi = p["success_ci95_pct"]
         assert lo <= p["success_pct"] <= hi
     # limits: STANAG 4154's 5° / 3° (rotations unscaled) and 14 CFR 29.725's 2 m/s x the 1/100 translation scale
