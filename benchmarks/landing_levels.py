@@ -21,10 +21,8 @@ from pipeline.engine.config import compose_group, compose_typed
 from pipeline.landing import montecarlo
 from pipeline.landing.chance import predict
 from pipeline.landing.experiment import Stream, Touchdowns, forecaster, sea_deck, touchdown, truth
-from pipeline.landing.setup import build
+from pipeline.landing.setup import build, ship_model
 from pipeline.rig.config import build as build_rig
-from pipeline.ship import store
-from pipeline.ship import trajectory as bem
 
 LEVELS = (0.5, 0.6, 0.7, 0.8, 0.9, 0.95)
 SOURCES = ("forecast", "deck truth, hover sampled", "truth (oracle)")
@@ -38,13 +36,10 @@ def setup(overrides: list[str]) -> Any:
     L = compose_typed("landing", "drone_1kg", "payload=rigid", *overrides)
     traj = compose_typed("trajectory", "perry_ss6_bem").as_dict()
     ship = compose_typed("ship", "ffg7").as_dict()
-    model = store.load(folder, float(ship["g_m_s2"]))
-    r = bem.deck_point(ship, np.asarray(json.loads(folders[0].read_text())["hydrostatics"]["cog_m"]))
-    comp = bem.cog_components({**traj, "seed": L.forecast.spectral_seed}, model)
-    k = float(traj["ship"]["rotation_scale"])
+    cog = np.asarray(json.loads(folders[0].read_text())["hydrostatics"]["cog_m"])
+    hydro, spectral = ship_model(traj, L.forecast.spectral_seed, (folder, ship, cog))
     return build(L, build_rig(compose_group("rig", "d0")), compose_typed("controller", "es_clf_qp"), traj,
-                 compose_typed("camera", "pi_v2").as_dict(), (folder, float(ship["g_m_s2"]), r),
-                 (comp.amp[:, 3:5] * k, comp.omega_e))
+                 compose_typed("camera", "pi_v2").as_dict(), hydro, spectral)
 
 
 def sea(seed: int) -> dict[str, Any]:
