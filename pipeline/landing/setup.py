@@ -12,8 +12,10 @@ import numpy as np
 from pipeline.control.landing import Landing
 from pipeline.errors import ConfigError, require
 from pipeline.landing.chance import scaled_limits
-from pipeline.landing.experiment import CONTACT_MARGIN_S, CameraSetup, Setup
+from pipeline.landing.experiment import CameraSetup, Setup
+from pipeline.landing.stats import CONTACT_MARGIN_S
 from pipeline.landing.twin import TwinSpec
+from pipeline.motion.params import generate
 from pipeline.vision.camera import camera_from_fov
 from pipeline.vision.deck import deck_from_diameter
 from pipeline.vision.render import Look
@@ -46,6 +48,30 @@ def check_view(cam: CameraSetup, L: Landing, fov_deg: list[float], max_tilt: flo
             f"the camera's {min(fov_deg)}° field of view; hover at >= {need:.3f} m")
 
 
+def ship_model(trajectory: dict, seed: int, bem: tuple[Path, dict, np.ndarray] | None = None
+               ) -> tuple[tuple[Path, float, np.ndarray] | None, tuple[np.ndarray, np.ndarray]]:
+    """(hydro folder, g, deck point) for kind ship_bem (None for kind ship), and the spectral model: the roll and
+    pitch response amplitudes (rad, as the trajectory moves: times ship.rotation_scale) and encounter frequencies of
+    the sea ``seed`` (landing.forecast.spectral_seed; no phases used). ``bem`` (kind ship_bem): the hydro stage's
+    folder, the ship group's plain config and the CoG (m). Kind ship: the component table of
+    pipeline.motion.params.generate is already scaled (sea.components took the scale), so it is used as it is;
+    kind ship_bem: the BEM RAOs at the CoG are unscaled (pipeline.ship.trajectory.cog_components), so they are
+    scaled here as pipeline.ship.trajectory.generate scales the deck's motion."""
+    params = {**trajectory, "seed": seed}
+    if trajectory["kind"] != "ship_bem":
+        comp = generate(params).components
+        assert comp is not None
+        return None, (comp.amp[:, 3:5], comp.omega_e)
+    assert bem is not None
+    from pipeline.ship import store
+    from pipeline.ship import trajectory as bem_trajectory
+    folder, ship, cog = bem
+    g = float(ship["g_m_s2"])
+    r = bem_trajectory.deck_point(ship, np.asarray(cog, float))
+    comp = bem_trajectory.cog_components(params, store.load(folder, g))
+    return (folder, g, r), (comp.amp[:, 3:5] * float(trajectory["ship"]["rotation_scale"]), comp.omega_e)
+
+
 def build(L: Landing, rig: Any, controller: Any, trajectory: dict, camera: Mapping[str, Any],
           hydro: tuple[Path, float, np.ndarray] | None, spectral: tuple[np.ndarray, np.ndarray],
           twin: TwinSpec | None = None) -> Setup:
@@ -69,4 +95,11 @@ def build(L: Landing, rig: Any, controller: Any, trajectory: dict, camera: Mappi
     ship = trajectory["ship"]
     limits = scaled_limits(L.full_scale, float(ship["translation_scale"]), float(ship["rotation_scale"]))
     model = "spectral" if L.forecast.model == "auto" else L.forecast.model
-    return Setup(rig, controller, L, trajectory, hydro, cam, limits, spectral, model, t_end, twin=twin)
+    setup = Setup(rig, controller, L, trajectory, hydro, cam, limits, spectral, model, t_end, twin=twin)
+    # the online AR has a model once it has ar_min_frames frames (forecast.Forecaster.update): fewer frames in the
+    # wait and predictive never forecasts (every landing a timeout) and the calibration has no path to scale
+    require(L.forecast.model != "ar" or setup.frames >= L.forecast.ar_min_frames, "landing.forecast.ar_min_frames",
+            f"{L.forecast.ar_min_frames} frames of history before the AR fit, but the wait has only {setup.frames} "
+            f"camera frames (floor(hover.max_wait_s x {cam.rate_hz:g} Hz) + 1): predictive would never forecast; "
+            f"lower it to <= {setup.frames} or wait longer")
+    return setup

@@ -14,7 +14,7 @@ from pipeline.landing.contact import (
     plastic_jump,
     top_centre,
 )
-from pipeline.landing.stats import wilson
+from pipeline.landing.stats import CONTACT_MARGIN_S, Censor, summary, wilson
 from pipeline.rig.parts import Drone, loaded
 from pipeline.rig.rotation import euler_rate_matrix, rotation_rpy
 from tests.rigs import preset
@@ -24,6 +24,42 @@ from tests.rigs import preset
 def test_wilson_matches_scipy(k, n):
     ci = binomtest(k, n).proportion_ci(confidence_level=0.95, method="wilson")
     assert wilson(k, n) == pytest.approx((ci.low, ci.high), abs=1e-12)
+
+
+@pytest.mark.parametrize("k, n", [(0, 50), (0, 1), (50, 50), (7, 7)])
+def test_wilson_is_exactly_0_or_1_at_the_ends(k, n):
+    """k = 0: the interval's lower end is 0 (the formula's rounding gave 6.4e-18 at n = 50); k = n: the upper is 1."""
+    lo, hi = wilson(k, n)
+    assert (lo == 0.0) if k == 0 else (hi == 1.0)
+
+
+def test_the_censored_wait_counts_each_landing_that_never_touched_down_at_its_limit():
+    """Hover from 6 s, a 20 s wait, a 1 s descent to a 10 mm flare at 10 mm/s: a timeout counts 20 + 1 + 1 = 22 s, a
+    descent at 10 s whose contact was not found 4 + 1 + CONTACT_MARGIN_S; the touchdown wait over the landed only."""
+    censor = Censor.of({"hover": {"start_s": 6.0, "max_wait_s": 20.0},
+                        "descent": {"time_s": 1.0, "flare_m": 0.01, "touchdown_speed_m_s": 0.01}})
+    base = {"policy": "predictive", "roll": 0.0, "pitch": 0.0, "vz_rel": 0.0, "peak_tension": 10.0,
+            "platform_err_deg": 0.0, "est_err_roll_deg": 0.0, "est_err_pitch_deg": 0.0, "p_decide": 0.9, "cause": ""}
+    rows = [{**base, "wait_s": 3.0, "t_decide": 7.1, "failed": "", "success": True},
+            {**base, "wait_s": np.nan, "t_decide": np.nan, "failed": "timeout", "success": False, "cause": "other"},
+            {**base, "wait_s": np.nan, "t_decide": 10.0, "failed": "record", "success": False, "cause": "other"}]
+    m = summary(rows, ["predictive"], censor)["predictive"]
+    assert m["wait_mean_s"] == 3.0 and m["timeouts"] == 1
+    assert m["wait_mean_censored_s"] == pytest.approx((3.0 + 22.0 + 4.0 + 1.0 + CONTACT_MARGIN_S) / 3)
+    assert summary(rows, ["predictive"], None)["predictive"]["wait_mean_censored_s"] is None
+
+
+def test_the_descent_never_dips_below_the_flare_and_climbs_only_when_fast():
+    """h(s) − h_f = Δ(1−s)²(1+2s) + vT s²(1−s) ≥ 0 on the cubic part (s = τ/T); it rises above the hover height at the
+    start iff vT > 3Δ (ḣ(s) = s (2vT − 6Δ + (6Δ − 3vT) s)/T): the touchdown-speed check's reason
+    (pipeline.control.landing)."""
+    h0, hf, T = 0.3, 0.01, 2.0
+    tau = np.linspace(0.0, T, 20001)
+    for vT_over_3d in (0.2, 1.0, 1.5, 3.0):
+        v = vT_over_3d * 3 * (h0 - hf) / T
+        h = descent_height(tau, h0, T, v, hf)[0]
+        assert h.min() >= hf - 1e-15
+        assert (h.max() > h0 + 1e-12) == (vT_over_3d > 1.0)
 
 
 @pytest.mark.parametrize("v, k, c", [(0.02, 5000.0, 30.0), (0.5, 2e4, 10.0), (0.01, 800.0, 20.0)])

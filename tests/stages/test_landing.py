@@ -28,6 +28,9 @@ def test_metrics_contract(landing_run):
         assert p["landings"] == 2
         assert set(p["failures_by_cause"]) == {"estimation", "forecast", "tracking", "other"}
         assert sum(p["failures_by_cause"].values()) == p["landings"] - p["successes"]
+        assert 0 <= p["timeouts"] <= p["landings"] - p["successes"]
+        if p["timeouts"] == 0 and p["wait_mean_s"] is not None:    # every landing touched down: the same mean
+            assert p["wait_mean_censored_s"] == pytest.approx(p["wait_mean_s"])
         lo, hi = p["success_ci95_pct"]
         assert lo <= p["success_pct"] <= hi
     # limits: STANAG 4154's 5° / 3° (rotations unscaled) and 14 CFR 29.725's 2 m/s x the 1/100 translation scale
@@ -89,10 +92,28 @@ def test_mcap_scene_and_frames(landing_run):
     ("landing.plant=twin sensors.feedback=fused", "sensors.feedback"),      # the twin's loop is the load cell's PID
     ("landing.plant=twin landing.twin_update_hz=30", "landing.twin_update_hz"),   # does not divide the 100 Hz loop
     ("landing.forecast.calibration_seed=1", "landing.forecast.calibration_seed"),
+    ("landing.forecast.model=ar", "landing.forecast.ar_min_frames"),       # 41 frames in the 4 s wait, 100 needed
+    ("landing.forecast.model=ar landing.forecast.calibration_seas=0", "landing.forecast.ar_min_frames"),
+    ("landing.forecast.model=ar landing.forecast.order=20 landing.forecast.ar_min_frames=42",
+     "landing.forecast.ar_min_frames"),
 ])
 def test_bad_input_is_one_line_naming_the_key(override, key, tmp_path):
     line = cli_error(*TINY, *override.split(), cache_dir=tmp_path / "cache")
     assert line.startswith(f"{key}:"), line
+
+
+def test_an_ar_wait_shorter_than_its_history_is_refused_with_the_frame_count(tmp_path):
+    """A 4 s wait at 10 Hz is frames 0 … 40 (41, the last at exactly 4 s): ar_min_frames 42 is one too many."""
+    line = cli_error(*TINY, "landing.forecast.model=ar", "landing.forecast.order=20",
+                     "landing.forecast.ar_min_frames=42", cache_dir=tmp_path / "cache")
+    assert "only 41 camera frames" in line and "<= 41" in line, line
+
+
+def test_a_touchdown_speed_that_climbs_is_refused_for_it(tmp_path):
+    """vT = 1.0 m/s x 1 s > 3 x 0.29 m: the cubic starts upwards (tests/landing/test_stats_contact.py); it never
+    dips below the flare height, which the message said."""
+    line = cli_error(*TINY, "landing.descent.touchdown_speed_m_s=1.0", cache_dir=tmp_path / "cache")
+    assert line.startswith("landing.descent.touchdown_speed_m_s:") and "climbs above the hover height" in line, line
 
 
 @pytest.mark.slow
