@@ -42,8 +42,9 @@ mesh:
   panels_lid: 4         # lid panels across the half beam (irregular-frequency removal)
   displacement_tol: 0.02  # |ρ∇_mesh / displacement − 1| allowed (issue 28: within 2 %)
 bem:
-  omega_rad_s: [0.2, 2.0, 46]   # [min, max, count]: wave frequencies of the BEM (rad/s), every 0.04; the hydro stage
-                                #   refuses a grid coarser than the roll resonance's half-power half-width ζω_φ
+  omega_rad_s: [0.2, 2.0, 46]   # [min, max, count]: wave frequencies of the BEM (rad/s), every 0.04; min > 0
+                                #   (capytaine's diffraction at ω = 0 is NaN); the hydro stage refuses a grid coarser
+                                #   than the roll resonance's half-power half-width ζω_φ
   heading_deg: [0.0, 180.0, 13] # [min, max, count]: wave headings, every 15° (deg; 0 following, 180 head)
   long_wave_omega_rad_s: 0.03   # the ω → 0 check of the RAOs (heave → 1, pitch/roll → wave slope)
   long_wave_heading_deg: 45.0   #   at this heading (both slopes non-zero)

@@ -120,13 +120,16 @@ class ShipConfig:
 Schema = ShipConfig
 
 
-def _grid(cfg: dict, key: str, lo: float, hi: float) -> None:
+def _grid(cfg: dict, key: str, lo: float, hi: float, why: str = "") -> None:
+    """[min, max, count] with lo <= min < max <= hi; ``why`` (non-empty): lo < min, for that reason."""
     spec = walk(cfg, key)
+    low = "<" if why else "<="
     require(isinstance(spec, list) and len(spec) == 3
             and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in spec)
-            and float(spec[2]).is_integer() and spec[2] >= 2 and lo <= spec[0] < spec[1] <= hi,
-            f"{GROUP}.{key}", f"must be [min, max, count] with {lo} <= min < max <= {hi} and an integer count >= 2, "
-            f"got {spec!r}")
+            and float(spec[2]).is_integer() and spec[2] >= 2 and (lo < spec[0] if why else lo <= spec[0])
+            and spec[0] < spec[1] <= hi,
+            f"{GROUP}.{key}", f"must be [min, max, count] with {lo} {low} min < max <= {hi} and an integer count >= 2"
+            f"{why}, got {spec!r}")
 
 
 def _check(c: dict) -> None:
@@ -157,7 +160,7 @@ def _check(c: dict) -> None:
             f"{GROUP}.validation.hemisphere_resolution", f"must be [meridian, parallel] integers >= 4, got {res!r}")
     require(isinstance(c["name"], str) and isinstance(c["deck"]["name"], str), f"{GROUP}.name",
             "ship and deck names must be strings")
-    _grid(c, "bem.omega_rad_s", 0.0, float("inf"))
+    _grid(c, "bem.omega_rad_s", 0.0, float("inf"), " (capytaine's diffraction at ω = 0 is NaN)")
     _grid(c, "bem.heading_deg", 0.0, 180.0)
     errors.in_range(c, GROUP, "bem.long_wave_heading_deg", 0.0, 360.0, hi_open=True)
     _grid(c, "operability.heading_deg", 0.0, 360.0)

@@ -29,11 +29,14 @@ class Hydro:
     model: ShipModel
 
 
-def grid(spec: list[float], key: str) -> np.ndarray:
-    """linspace of a [min, max, count] config list; ConfigError naming ``key`` if it is not one."""
+def grid(spec: list[float], key: str, positive: bool = False) -> np.ndarray:
+    """linspace of a [min, max, count] config list; ConfigError naming ``key`` if it is not one (``positive``:
+    min > 0, as the frequencies need: capytaine's diffraction at ω = 0 is NaN)."""
+    low = "<" if positive else "<="
     if not (isinstance(spec, list) and len(spec) == 3 and float(spec[2]).is_integer() and spec[2] >= 2
-            and 0 <= spec[0] < spec[1]):
-        raise ConfigError(f"{key}: must be [min, max, count] with 0 <= min < max and an integer count >= 2, got {spec}")
+            and (0 < spec[0] if positive else 0 <= spec[0]) and spec[0] < spec[1]):
+        raise ConfigError(f"{key}: must be [min, max, count] with 0 {low} min < max and an integer count >= 2, "
+                          f"got {spec}")
     return np.linspace(float(spec[0]), float(spec[1]), int(spec[2]))
 
 
@@ -41,7 +44,7 @@ def analyse(ship: dict[str, Any], resolution: float = 1.0) -> Hydro:
     """Build the vessel, solve the BEM over the config's ω × μ grid and assemble the ship model."""
     vessel = build(ship, resolution)
     b = ship["bem"]
-    omega = grid(b["omega_rad_s"], "ship.bem.omega_rad_s")
+    omega = grid(b["omega_rad_s"], "ship.bem.omega_rad_s", positive=True)
     heading = grid(b["heading_deg"], "ship.bem.heading_deg")
     if not (heading[0] == 0.0 and heading[-1] == 180.0):
         raise ConfigError(f"ship.bem.heading_deg: must span [0, 180] deg (the other half follows by symmetry), "

@@ -1,0 +1,23 @@
+"""The ship group's config checks (pipeline/ship/config.py) that need no mesh: one line naming the key."""
+from __future__ import annotations
+
+import pytest
+
+from pipeline.engine.config import compose_group
+from pipeline.errors import ConfigError
+
+
+def test_a_frequency_grid_from_zero_is_refused():
+    """capytaine's diffraction at ω = 0 is NaN: the grid must start above 0 (0.2 rad/s by default)."""
+    with pytest.raises(ConfigError, match=r"^ship\.bem\.omega_rad_s: must be \[min, max, count\] with 0\.0 < min") as e:
+        compose_group("ship", "ffg7", "bem.omega_rad_s=[0.0,2.0,46]")
+    assert "\n" not in str(e.value)
+    assert compose_group("ship", "ffg7", "bem.omega_rad_s=[0.01,2.0,46]")["bem"]["omega_rad_s"][0] == 0.01
+
+
+def test_the_hydro_grid_refuses_a_zero_frequency_but_not_a_zero_heading():
+    from pipeline.ship import hydro
+
+    with pytest.raises(ConfigError, match=r"^ship\.bem\.omega_rad_s: must be \[min, max, count\] with 0 < min"):
+        hydro.grid([0.0, 2.0, 46], "ship.bem.omega_rad_s", positive=True)
+    assert hydro.grid([0.0, 180.0, 13], "ship.bem.heading_deg")[1] == 15.0
