@@ -47,7 +47,8 @@ bem:
                                 #   than the roll resonance's half-power half-width ζω_φ
   heading_deg: [0.0, 180.0, 13] # [min, max, count]: wave headings, every 15° (deg; 0 following, 180 head)
   long_wave_omega_rad_s: 0.03   # the ω → 0 check of the RAOs (heave → 1, pitch/roll → wave slope)
-  long_wave_heading_deg: 45.0   #   at this heading (both slopes non-zero)
+  long_wave_heading_deg: 45.0   #   at this heading (both slopes non-zero: not a multiple of 90; past 180 the model's
+                                #   mirror of 360 − μ is checked)
   n_jobs: 2                     # capytaine processes (the machine's 2 cores)
   mesh_convergence: false       # true: also solve a 2× finer mesh (4× the panels; ~10× the time) and report
                                 #   hydro.mesh_convergence.rao_peak_rel_change_max (the slow test runs it)

@@ -163,6 +163,10 @@ def _check(c: dict) -> None:
     _grid(c, "bem.omega_rad_s", 0.0, float("inf"), " (capytaine's diffraction at ω = 0 is NaN)")
     _grid(c, "bem.heading_deg", 0.0, 180.0)
     errors.in_range(c, GROUP, "bem.long_wave_heading_deg", 0.0, 360.0, hi_open=True)
+    lw = c["bem"]["long_wave_heading_deg"]
+    require(lw % 90.0 != 0.0, f"{GROUP}.bem.long_wave_heading_deg",
+            f"must not be a multiple of 90 deg (the long-wave pitch limit i k cos μ or roll limit −i k sin μ is 0 "
+            f"there, so its relative error is undefined), got {lw!r}")
     _grid(c, "operability.heading_deg", 0.0, 360.0)
     require(c["operability"]["heading_deg"][1] < 360.0, f"{GROUP}.operability.heading_deg",
             f"headings must lie in [0, 360), got max {c['operability']['heading_deg'][1]}")

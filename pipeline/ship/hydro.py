@@ -78,12 +78,16 @@ def check_roll_resolved(model: ShipModel, key: str = "ship.bem.omega_rad_s") -> 
 
 
 def long_wave(vessel: Vessel, ship: dict[str, Any]) -> dict[str, float]:
-    """|H/H_∞ − 1| of heave, pitch and roll at ``long_wave_omega`` and ``long_wave_heading`` (zero speed), with
-    H_∞ = 1, i k cos μ, −i k sin μ; one extra BEM solve of one frequency and heading. The hull floats free here
-    (no station-keeping springs, whose period is of the order of the long wave's)."""
+    """|H/H_∞ − 1| of heave, pitch and roll at ``long_wave_omega`` and ``long_wave_heading`` μ (zero speed), with
+    H_∞ = 1, i k cos μ, −i k sin μ; one extra BEM solve of one frequency and heading. The model's heading grid spans
+    [0, 180°] and mirrors the headings past 180° (response.py), so for μ in (180°, 360°) the solve is at 360° − μ
+    and the model's mirrored response is compared with the limits at μ (the config refuses multiples of 90°, where
+    a limit is 0). The hull floats free here (no station-keeping springs, whose period is of the order of the long
+    wave's)."""
     b = ship["bem"]
     w, mu = float(b["long_wave_omega_rad_s"]), float(np.deg2rad(b["long_wave_heading_deg"]))
-    ds = bem.solve(vessel.body, np.array([w, 1.01 * w]), np.array([0.0, mu]), vessel.rho, vessel.g,
+    solved = mu if mu <= np.pi else 2.0 * np.pi - mu
+    ds = bem.solve(vessel.body, np.array([w, 1.01 * w]), np.array([0.0, solved]), vessel.rho, vessel.g,
                    int(b["n_jobs"]))
     h = _model(vessel, bem.coefficients(ds), ship, free=True).rao(np.array([w]), np.array([mu]))[0]
     k = w**2 / vessel.g

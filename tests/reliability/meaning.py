@@ -480,9 +480,10 @@ SHIP = Meaning(
         "station_keeping": "any", "station_keeping.period_s": "num >0", "station_keeping.damping_ratio": "num >0",
         "mesh": "any", "mesh.panels_length": "int >=2", "mesh.panels_girth": "int >=2", "mesh.panels_lid": "int >=2",
         "mesh.displacement_tol": "num >0",
-        # ω > 0: capytaine's diffraction at ω = 0 is NaN
+        # ω > 0: capytaine's diffraction at ω = 0 is NaN; the long-wave heading off the axes, where the pitch
+        # (i k cos μ) or roll (−i k sin μ) limit is 0 and its relative error undefined
         "bem": "any", "bem.omega_rad_s": "list3 >0", "bem.heading_deg": "list3 >=0",
-        "bem.long_wave_omega_rad_s": "num >0", "bem.long_wave_heading_deg": "num >=0 <360",
+        "bem.long_wave_omega_rad_s": "num >0", "bem.long_wave_heading_deg": "num >0 <360 !=90 !=180 !=270",
         "bem.n_jobs": "int >=1",
         "bem.mesh_convergence": "bool",
         "validation": "any", "validation.hemisphere_resolution": "pair int >=4", "validation.ka_max": "num >0",

@@ -43,6 +43,18 @@ def test_long_wave_limits_within_2_percent(ffg7):
     assert max(err.values()) < 0.02, err
 
 
+@pytest.mark.parametrize("heading", [135.0, 225.0, 315.0])
+def test_long_wave_limits_hold_past_180_degrees(ffg7, heading):
+    """The model spans [0, 180°] and mirrors headings past it, so at 225° and 315° the check must solve 135° and
+    45° and compare the mirrored response with the limits at μ itself (pitch i k cos μ, roll −i k sin μ): within
+    2 % as at 45°. Before, it solved [0, μ] and the model read that grid as [0, π]: largest error 1.6 at 225°, 1.1
+    at 315°."""
+    ship, v = ffg7
+    ship = {**ship, "bem": {**ship["bem"], "long_wave_heading_deg": heading}}
+    err = hydro.long_wave(v, ship)
+    assert max(err.values()) < 0.02, err
+
+
 def test_a_grid_missing_the_roll_resonance_is_refused(ffg7):
     """Lightly damped roll (ζ_v = 0.01) needs a spacing ≤ ζω_φ ≈ 0.006 rad/s there: a 6-point grid is refused, and
     so is a grid above the resonance."""

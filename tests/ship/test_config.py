@@ -7,6 +7,21 @@ from pipeline.engine.config import compose_group
 from pipeline.errors import ConfigError
 
 
+@pytest.mark.parametrize("heading", ["0.0", "90.0", "180.0", "270.0"])
+def test_a_long_wave_heading_on_an_axis_is_refused(heading):
+    """At a multiple of 90° the pitch limit i k cos μ or the roll limit −i k sin μ is 0, so |H/H_∞ − 1| is
+    undefined (0°: NaN from a duplicate heading grid; 90°, 180°: ≈ 1e12)."""
+    with pytest.raises(ConfigError, match=r"^ship\.bem\.long_wave_heading_deg: must not be a multiple of 90") as e:
+        compose_group("ship", "ffg7", f"bem.long_wave_heading_deg={heading}")
+    assert "\n" not in str(e.value)
+
+
+@pytest.mark.parametrize("heading", ["1.0", "135.0", "225.0", "315.0", "359.0"])
+def test_long_wave_headings_off_the_axes_are_accepted(heading):
+    assert compose_group("ship", "ffg7", f"bem.long_wave_heading_deg={heading}")["bem"]["long_wave_heading_deg"] \
+        == float(heading)
+
+
 def test_a_frequency_grid_from_zero_is_refused():
     """capytaine's diffraction at ω = 0 is NaN: the grid must start above 0 (0.2 rad/s by default)."""
     with pytest.raises(ConfigError, match=r"^ship\.bem\.omega_rad_s: must be \[min, max, count\] with 0\.0 < min") as e:
