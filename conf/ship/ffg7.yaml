@@ -62,7 +62,8 @@ deck:
                                 #   drawings — the flight deck spans the aft ~25 m of the main deck (4.6 m freeboard,
                                 #   depth_m − draft_m); its spot ~50 m aft of amidships (issue 28: "~50 m aft")
   rms_record_s: 7200.0          # the spectral-vs-time RMS check: a 2 h unfaded record of the trajectory's components
-  rms_dt_s: 0.1                 #   sampled every 0.1 s (metric trajectory.spectral_vs_time_rms_rel_err_max)
+  rms_dt_s: 0.1                 #   sampled every 0.1 s (metric trajectory.spectral_vs_time_rms_rel_err_max); at least
+                                #   1000 samples in the record
 operability:                    # helicopter operations (pipeline/ship/deck.py)
   limits:                       # significant single amplitudes (SSA = 2σ) at the landing spot
     roll_deg: 5.0               # issue 28 / NATO STANAG 4154 helicopter-operation criteria as the issue quotes them

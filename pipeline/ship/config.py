@@ -14,6 +14,8 @@ from pipeline.errors import require
 from pipeline.motion.config import TrajectoryConfig
 
 GROUP = "ship"
+RMS_SAMPLES_MIN = 1000
+"""deck.rms_record_s / deck.rms_dt_s at least: the spectral-vs-time check's record (1/√(2n) ≈ 2 % at 1000)."""
 NESTED = {"closed_form": "trajectory"}
 """closed_form holds a ``trajectory`` group config: its errors name ``ship.closed_form.<key>``."""
 
@@ -133,7 +135,8 @@ def _grid(cfg: dict, key: str, lo: float, hi: float, why: str = "") -> None:
 
 
 def _check(c: dict) -> None:
-    """Positive dimensions and coefficients in (0, 1), grids of the right form, headings in [0, 360), the deck
+    """Positive dimensions and coefficients in (0, 1), grids of the right form, headings in [0, 360) (the long-wave
+    check's off the axes), a BEM grid from ω > 0, an RMS record of enough samples, the deck
     point inside the hull's bounding box (``closed_form`` checked itself, as a trajectory config)."""
     require(c["closed_form"]["kind"] == "ship", f"{GROUP}.closed_form.kind",
             f"must be 'ship' (the closed-form model compared with), got {c['closed_form']['kind']!r}")
@@ -143,6 +146,11 @@ def _check(c: dict) -> None:
                     "mesh.displacement_tol", "deck.rms_record_s", "deck.rms_dt_s", "bem.long_wave_omega_rad_s",
                     "validation.ka_max")
     errors.non_negative(c, GROUP, "speed_mps", "hull.roll_damping_ratio")
+    d = c["deck"]
+    require(d["rms_record_s"] / d["rms_dt_s"] >= RMS_SAMPLES_MIN, f"{GROUP}.deck.rms_dt_s",
+            f"{d['rms_dt_s']!r} s leaves {d['rms_record_s'] / d['rms_dt_s']:.6g} samples in deck.rms_record_s "
+            f"{d['rms_record_s']!r} s, fewer than {RMS_SAMPLES_MIN}: the record's RMS is compared with the spectral σ "
+            "to a few per cent, which fewer samples cannot resolve (their own sampling error is ≳ 1/√(2n))")
     for key in ("cb", "cm"):
         errors.in_range(c, GROUP, f"hull.{key}", 0.0, 1.0)
     for key in ("panels_length", "panels_girth", "panels_lid"):

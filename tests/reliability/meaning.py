@@ -497,6 +497,9 @@ SHIP = Meaning(
                      ("deck.point_m",)),
              Coupled(("bem.omega_rad_s",), ("bem.omega_rad_s",)), Coupled(("bem.heading_deg",), ("bem.heading_deg",)),
              Coupled(("operability.heading_deg",), ("operability.heading_deg",))],
+    # the spectral-vs-time RMS check needs a record of at least 1000 samples (its own sampling error ≳ 1/√(2n))
+    cross=[Cross(("deck.rms_dt_s", "deck.rms_record_s"),
+                 lambda g: g["deck"]["rms_record_s"] / g["deck"]["rms_dt_s"] >= 1000)],
     delegated={"closed_form": "trajectory"})
 
 MEANINGS: dict[str, Meaning] = {"bound": BOUND, "calibration": CALIBRATION, "camera": CAMERA, "controller": CONTROLLER,

@@ -36,3 +36,15 @@ def test_the_hydro_grid_refuses_a_zero_frequency_but_not_a_zero_heading():
     with pytest.raises(ConfigError, match=r"^ship\.bem\.omega_rad_s: must be \[min, max, count\] with 0 < min"):
         hydro.grid([0.0, 2.0, 46], "ship.bem.omega_rad_s", positive=True)
     assert hydro.grid([0.0, 180.0, 13], "ship.bem.heading_deg")[1] == 15.0
+
+
+@pytest.mark.parametrize("dt, ok", [("7.2", True), ("7.3", False), ("7200.0", False), ("10000", False)])
+def test_the_rms_record_needs_1000_samples(dt, ok):
+    """rms_record_s 7200 s: 7.2 s gives 1000 samples (np.arange(0, 7200, 7.2)), 7.3 s 987, dt >= the record one."""
+    override = f"deck.rms_dt_s={dt}"
+    if ok:
+        assert compose_group("ship", "ffg7", override)["deck"]["rms_dt_s"] == float(dt)
+        return
+    with pytest.raises(ConfigError, match=r"^ship\.deck\.rms_dt_s: .* fewer than 1000") as e:
+        compose_group("ship", "ffg7", override)
+    assert "\n" not in str(e.value)
