@@ -8,7 +8,6 @@ hemisphere validation, the long-wave limits and, with ship.bem.mesh_convergence,
 from __future__ import annotations
 
 import numpy as np
-import pandas as pd
 
 from pipeline.engine.artifacts import ROOT
 from pipeline.engine.runner import StageContext, stage
@@ -27,6 +26,7 @@ FINE = hydro.FINE
 def run(ctx: StageContext) -> dict:
     config = ctx.cfg.ship
     ship = config.as_dict()
+    hulme = hydro.hemisphere_reference(HULME, config.validation.ka_max)
     result = hydro.analyse(ship)
     model, vessel = result.model, result.vessel
     hydro.check_roll_resolved(model)
@@ -35,8 +35,6 @@ def run(ctx: StageContext) -> dict:
     heading_deg = hydro.grid(config.bem.heading_deg, "ship.bem.heading_deg")
     ctx.table("rao", rao_frame(model, model.coeffs.omega, heading_deg, float(config.speed_mps)))
 
-    hulme = pd.read_csv(HULME, comment="#")
-    hulme = hulme[hulme["ka"] <= config.validation.ka_max]
     res = tuple(config.validation.hemisphere_resolution)
     a, b = bem.hemisphere_heave(1.0, res, hulme["ka"].to_numpy(), vessel.rho, vessel.g, int(config.bem.n_jobs))
     err_a = np.abs(a / hulme["added_mass"].to_numpy() - 1.0)

@@ -8,9 +8,11 @@ half-width ζ_φ ω_φ (otherwise the RAO table misses the peak and interpolatin
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
+import pandas as pd
 
 from pipeline.errors import ConfigError
 from pipeline.motion.names import DOFS
@@ -93,6 +95,16 @@ def long_wave(vessel: Vessel, ship: dict[str, Any]) -> dict[str, float]:
     k = w**2 / vessel.g
     limit = {"heave": 1.0, "pitch": 1j * k * np.cos(mu), "roll": -1j * k * np.sin(mu)}
     return {d: float(abs(h[DOFS.index(d)] / v - 1.0)) for d, v in limit.items()}
+
+
+def hemisphere_reference(path: Path, ka_max: float, key: str = "ship.validation.ka_max") -> pd.DataFrame:
+    """The rows ka <= ``ka_max`` of the Hulme (1982) hemisphere table at ``path`` (ka, added_mass, damping);
+    ConfigError naming ``key`` if none is (checked before the BEM, which would otherwise run for nothing)."""
+    table = pd.read_csv(path, comment="#")
+    if not (table["ka"] <= ka_max).any():
+        raise ConfigError(f"{key}: {ka_max!r} is below the first tabulated ka {table['ka'].min():g} of "
+                          f"{path.name}: no point to compare the hemisphere at")
+    return table[table["ka"] <= ka_max]
 
 
 def natural_periods(model: ShipModel) -> dict[str, float]:

@@ -55,6 +55,15 @@ def test_long_wave_limits_hold_past_180_degrees(ffg7, heading):
     assert max(err.values()) < 0.02, err
 
 
+def test_the_hemisphere_table_below_its_first_ka_is_refused():
+    """Hulme's table starts at ka = 0.05 and has 18 entries up to ka = 3: ka_max below 0.05 leaves nothing to
+    compare, refused (naming the key) before any BEM solve."""
+    assert len(hydro.hemisphere_reference(HULME, 3.0)) == 18
+    assert hydro.hemisphere_reference(HULME, 0.05)["ka"].tolist() == [0.05]
+    with pytest.raises(ConfigError, match=r"^ship\.validation\.ka_max: 0\.01 is below the first tabulated ka 0\.05"):
+        hydro.hemisphere_reference(HULME, 0.01)
+
+
 def test_a_grid_missing_the_roll_resonance_is_refused(ffg7):
     """Lightly damped roll (ζ_v = 0.01) needs a spacing ≤ ζω_φ ≈ 0.006 rad/s there: a 6-point grid is refused, and
     so is a grid above the resonance."""

@@ -77,6 +77,8 @@ def test_only_ship_bem_pulls_in_the_hydro_stage():
     ("ship.bem.omega_rad_s=[0.0,1.5,13]", "ship.bem.omega_rad_s: must be [min, max, count] with 0.0 < min"),
     ("ship.bem.long_wave_heading_deg=180", "ship.bem.long_wave_heading_deg: must not be a multiple of 90"),
     ("ship.deck.rms_dt_s=10000", "ship.deck.rms_dt_s: 10000.0 s leaves 0.18 samples"),   # 1800 s record
+    # found at the hydro stage's start (it needs the table), before the BEM
+    ("ship.validation.ka_max=0.01", "ship.validation.ka_max: 0.01 is below the first tabulated ka 0.05"),
 ])
 def test_bad_input_is_one_line(tmp_path, override, expected):
     line = cli_error("stages=[trajectory]", "trajectory=perry_ss6_bem", *COARSE, override, cache_dir=tmp_path / "c")
