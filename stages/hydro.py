@@ -12,7 +12,6 @@ import numpy as np
 from pipeline.engine.artifacts import ROOT
 from pipeline.engine.runner import StageContext, stage
 from pipeline.motion.names import DOFS
-from pipeline.motion.params import ship_model
 from pipeline.ship import bem, compare, hydro, store
 from pipeline.ship.figures import hemisphere_figure, periods_figure, rao_figure
 from pipeline.ship.response import rao_frame
@@ -42,8 +41,8 @@ def run(ctx: StageContext) -> dict:
 
     periods = hydro.natural_periods(model)
     preset = config.closed_form.as_dict()
-    _, box, _ = ship_model(preset)
     speed = float(config.speed_mps)
+    _, box, _ = compare.closed_form(preset, speed)
     shown = np.deg2rad(np.array(SHOWN_DEG))
     h_bem = np.stack([model.rao(FINE, np.full(FINE.size, mu), speed) for mu in shown])
     h_box = np.stack([box.response(FINE, np.full(FINE.size, mu)) for mu in shown])
@@ -77,7 +76,7 @@ def run(ctx: StageContext) -> dict:
                                       "damping_rel_err_max": float(err_b.max()), "ka_max": float(hulme["ka"].max()),
                                       "points": int(len(hulme))}},
         "long_wave": {f"{k}_rel_err": v for k, v in hydro.long_wave(vessel, ship).items()},
-        "closed_form": compare.per_dof(model, preset, FINE),
+        "closed_form": compare.per_dof(model, preset, FINE, speed),
     }
     if config.bem.mesh_convergence:
         metrics["mesh_convergence"] = hydro.mesh_convergence(ship, model)

@@ -3,7 +3,7 @@
 defaults:
   - ship_schema
   - /trajectory@closed_form: perry_ss6   # the closed-form box-hull model (pipeline/motion/rao.py) the BEM is shown
-                                         #   beside: its vessel, RAO modes, sea and speed
+                                         #   beside: its vessel, RAO modes and sea, at speed_mps (below)
   - _self_
 
 name: ffg7
@@ -52,7 +52,8 @@ bem:
   n_jobs: 2                     # capytaine processes (the machine's 2 cores)
   mesh_convergence: false       # true: also solve a 2× finer mesh (4× the panels; ~10× the time) and report
                                 #   hydro.mesh_convergence.rao_peak_rel_change_max (the slow test runs it)
-speed_mps: 5.14                 # ship speed of rao.parquet and the figures (10 kn, as perry_ss6.yaml)
+speed_mps: 5.14                 # ship speed of rao.parquet, the figures and the closed_form.* metrics, both models
+                                #   (10 kn, as perry_ss6.yaml; the closed_form preset's own speed is not used here)
 validation:                     # Hulme (1982) floating hemisphere, data/paper/hulme1982_heave.csv
   hemisphere_resolution: [20, 40]   # capytaine mesh_sphere (meridian, parallel) panels before clipping at z = 0
   ka_max: 3.0                   # compared over ka ≤ this: the hull's grid reaches ka = ω²(B/2)/g = 2.8

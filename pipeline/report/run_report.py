@@ -176,8 +176,8 @@ def hydro_table(run: RunInfo) -> Table | None:
              WHY.get(dof, "")] for dof, c in comp.items()]
     return Table(["DOF", "BEM peak |H|", "closed-form peak |H|", "BEM peak ω (rad/s)", "closed-form peak ω (rad/s)",
                   "BEM σ", "closed-form σ", "why they differ"], rows,
-                 caption="At the closed-form preset's heading and speed (ship.closed_form: perry_ss6, 60°, 10 kn), "
-                         "CoG; "
+                 caption="At the closed-form preset's heading (ship.closed_form: perry_ss6, 60°) and ship.speed_mps "
+                         "(10 kn), CoG; "
                          "|H| in m/m or °/m, σ in m or ° in its long-crested sea (∫|H|²S dω)")
 
 

@@ -1,25 +1,35 @@
 """The BEM ship model beside the closed-form box-hull model (pipeline.motion.rao) of the same trajectory preset.
 
-Per DOF at the preset's mean heading and speed: the RAO peak |H| over ω and where it lies, and the standard
+Per DOF at the preset's mean heading and the ship config's ``speed_mps`` (the one speed of the hydro stage's
+outputs; the preset's own vessel speed is replaced): the RAO peak |H| over ω and where it lies, and the standard
 deviation σ = √∫|H|²S dω of the CoG motion in the preset's sea (long-crested, the same spectrum for both).
 """
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
 
 from pipeline.motion.names import DOFS, TRANSLATIONS
 from pipeline.motion.params import ship_model
+from pipeline.motion.rao import Ship
+from pipeline.motion.spectrum import WaveSpectrum
 from pipeline.ship.deck import PointResponse, spectral_std
 from pipeline.ship.response import ShipModel
 
 
-def per_dof(model: ShipModel, preset: dict[str, Any], omega: np.ndarray) -> dict[str, dict[str, float]]:
-    """{dof: {bem_peak, closed_form_peak, bem_peak_omega, closed_form_peak_omega, bem_std, closed_form_std}} in
-    m/m or deg/m (peaks), rad/s, and m or deg (σ)."""
+def closed_form(preset: dict[str, Any], speed: float) -> tuple[WaveSpectrum, Ship, float]:
+    """The preset's spectrum, box-hull model and mean heading (rad), the box at ``speed`` (m/s)."""
     spectrum, box, mu = ship_model(preset)
-    speed = box.speed
+    return spectrum, replace(box, speed=float(speed)), mu
+
+
+def per_dof(model: ShipModel, preset: dict[str, Any], omega: np.ndarray,
+            speed: float) -> dict[str, dict[str, float]]:
+    """{dof: {bem_peak, closed_form_peak, bem_peak_omega, closed_form_peak_omega, bem_std, closed_form_std}} in
+    m/m or deg/m (peaks), rad/s, and m or deg (σ), both models at ``speed`` (m/s)."""
+    spectrum, box, mu = closed_form(preset, speed)
     bem = PointResponse(lambda w, m: model.rao(w, m, speed), speed)
     h_bem = bem.response(omega, np.full(omega.size, mu))
     h_box = box.response(omega, np.full(omega.size, mu))
