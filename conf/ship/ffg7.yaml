@@ -32,7 +32,9 @@ hull:
                         #   of critical, added to the BEM's wave-radiation part (≈ 0.001 here). ASSUMED, not computed for
                         #   this hull: of the order reported for frigates with bilge keels at 10–20° roll amplitudes
                         #   (Himeno 1981, "Prediction of ship roll damping — state of the art", Univ. Michigan NA report
-                        #   239, reviews Ikeda's components). With 0.05 the roll SSA in SS6 doubles (metrics)
+                        #   239, reviews Ikeda's components). With 0.05 the deck roll SSA in SS6 (10 kn, 60°) is
+                        #   27.8° against 18.8° (× 1.48), operability 10.4 % against 13.2 % (README, ship
+                        #   hydrodynamics: the command, on a 91-point ω grid, which ζ 0.05 needs)
 station_keeping:        # speed control and autopilot as soft springs on surge, sway, yaw (pipeline/ship/response.py):
   period_s: 30.0        #   ASSUMED natural period (s): typical of a frigate's heading autopilot loop; responses at
   damping_ratio: 1.0    #   encounter periods well below it are the free hull's; critically damped (ASSUMED)

@@ -16,8 +16,9 @@ used: it needs one BEM solve per speed and heading, and the operability grid swe
 linearly in ω and held at the grid ends outside it (the waves of an SS6 spectrum reach ω_e outside 0.2–2 rad/s
 only with a negligible share of their energy); F is interpolated linearly in ω and in μ, and for μ in (180°, 360°)
 taken from the mirror heading 360° − μ with sway, roll and yaw reversed (a port–starboard symmetric hull). Above
-the grid F is 0 (waves shorter than 2π g/ω_max² ≈ 15 m at 2 rad/s hardly move a frigate; the SS6 spectrum puts
-≈ 2 % of its variance there), below it F is held (the SS6 spectrum has nothing below 0.2 rad/s).
+the grid F is 0 (waves shorter than 2π g/ω_max² ≈ 15 m at 2 rad/s hardly move a frigate; the SS6 Bretschneider
+spectrum, H_s 5 m, T_p 12.4 s, puts 0.51 % of its m0 there: 1 − exp(−(5/4)(ω_p/2)⁴), ω_p = 2π/12.4 s, and
+WaveSpectrum.moment(0, 2.0)/moment(0) = 0.00514), below it F is held (the SS6 spectrum has nothing below 0.2 rad/s).
 
 Station keeping: a free-floating hull has no restoring in surge, sway and yaw, so waves met at ω_e → 0 (following
 seas, ω near g/(U cos μ)) would drive them without bound. The ship's speed control and autopilot hold them; they
