@@ -16,8 +16,8 @@ hull:
   draft_m: 4.5          # hull draft, 14.8 ft: ASSUMED from the 22 ft (6.7 m) navigational draft, which includes the
                         #   SQS-56 sonar dome below the keel (as in perry_ss6.yaml)
   depth_m: 9.1          # keel to the main deck amidships: ASSUMED (freeboard 4.6 m, from the class's profile drawings)
-  displacement_t: 4100  # full load, 4,100 long tons = 4166 t (Jane's Fighting Ships; Wikipedia "Oliver Hazard Perry-
-                        #   class frigate" quotes the same) — entered in tonnes as 4100, a 1.6 % rounding the 2 % check allows
+  displacement_t: 4166  # full load, 4,100 long tons (Jane's Fighting Ships; Wikipedia "Oliver Hazard Perry-class
+                        #   frigate" quotes the same) × 1.01605 t per long ton = 4166 t
   cb: 0.53              # block coefficient: DERIVED, Δ/(ρ L B T) = 4166e3/(1025·124.4·13.7·4.5) = 0.530, not published
   cm: 0.78              # midship coefficient: ASSUMED, typical of frigates (0.75–0.82; Schneekluth & Bertram 1998,
                         #   Ship Design for Efficiency and Economy, ch. 2)

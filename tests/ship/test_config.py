@@ -48,3 +48,9 @@ def test_the_rms_record_needs_1000_samples(dt, ok):
     with pytest.raises(ConfigError, match=r"^ship\.deck\.rms_dt_s: .* fewer than 1000") as e:
         compose_group("ship", "ffg7", override)
     assert "\n" not in str(e.value)
+
+
+def test_the_ffg7_displacement_is_4100_long_tons_in_tonnes():
+    """Jane's 4,100 long tons: 1 long ton = 2240 lb × 0.45359237 kg/lb = 1016.05 kg, so 4165.8 t (the key is in t)."""
+    assert compose_group("ship", "ffg7")["hull"]["displacement_t"] == pytest.approx(4100 * 2240 * 0.45359237 / 1000,
+                                                                                     abs=0.5)
