@@ -8,12 +8,10 @@ hemisphere validation, the long-wave limits and, with ship.bem.mesh_convergence,
 from __future__ import annotations
 
 import numpy as np
-import pandas as pd
 
 from pipeline.engine.artifacts import ROOT
 from pipeline.engine.runner import StageContext, stage
 from pipeline.motion.names import DOFS
-from pipeline.motion.params import ship_model
 from pipeline.ship import bem, compare, hydro, store
 from pipeline.ship.figures import hemisphere_figure, periods_figure, rao_figure
 from pipeline.ship.response import rao_frame
@@ -27,6 +25,7 @@ FINE = hydro.FINE
 def run(ctx: StageContext) -> dict:
     config = ctx.cfg.ship
     ship = config.as_dict()
+    hulme = hydro.hemisphere_reference(HULME, config.validation.ka_max)
     result = hydro.analyse(ship)
     model, vessel = result.model, result.vessel
     hydro.check_roll_resolved(model)
@@ -35,8 +34,6 @@ def run(ctx: StageContext) -> dict:
     heading_deg = hydro.grid(config.bem.heading_deg, "ship.bem.heading_deg")
     ctx.table("rao", rao_frame(model, model.coeffs.omega, heading_deg, float(config.speed_mps)))
 
-    hulme = pd.read_csv(HULME, comment="#")
-    hulme = hulme[hulme["ka"] <= config.validation.ka_max]
     res = tuple(config.validation.hemisphere_resolution)
     a, b = bem.hemisphere_heave(1.0, res, hulme["ka"].to_numpy(), vessel.rho, vessel.g, int(config.bem.n_jobs))
     err_a = np.abs(a / hulme["added_mass"].to_numpy() - 1.0)
@@ -44,8 +41,8 @@ def run(ctx: StageContext) -> dict:
 
     periods = hydro.natural_periods(model)
     preset = config.closed_form.as_dict()
-    _, box, _ = ship_model(preset)
     speed = float(config.speed_mps)
+    _, box, _ = compare.closed_form(preset, speed)
     shown = np.deg2rad(np.array(SHOWN_DEG))
     h_bem = np.stack([model.rao(FINE, np.full(FINE.size, mu), speed) for mu in shown])
     h_box = np.stack([box.response(FINE, np.full(FINE.size, mu)) for mu in shown])
@@ -79,7 +76,7 @@ def run(ctx: StageContext) -> dict:
                                       "damping_rel_err_max": float(err_b.max()), "ka_max": float(hulme["ka"].max()),
                                       "points": int(len(hulme))}},
         "long_wave": {f"{k}_rel_err": v for k, v in hydro.long_wave(vessel, ship).items()},
-        "closed_form": compare.per_dof(model, preset, FINE),
+        "closed_form": compare.per_dof(model, preset, FINE, speed),
     }
     if config.bem.mesh_convergence:
         metrics["mesh_convergence"] = hydro.mesh_convergence(ship, model)

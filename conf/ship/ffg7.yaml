@@ -3,7 +3,7 @@
 defaults:
   - ship_schema
   - /trajectory@closed_form: perry_ss6   # the closed-form box-hull model (pipeline/motion/rao.py) the BEM is shown
-                                         #   beside: its vessel, RAO modes, sea and speed
+                                         #   beside: its vessel, RAO modes and sea, at speed_mps (below)
   - _self_
 
 name: ffg7
@@ -16,8 +16,8 @@ hull:
   draft_m: 4.5          # hull draft, 14.8 ft: ASSUMED from the 22 ft (6.7 m) navigational draft, which includes the
                         #   SQS-56 sonar dome below the keel (as in perry_ss6.yaml)
   depth_m: 9.1          # keel to the main deck amidships: ASSUMED (freeboard 4.6 m, from the class's profile drawings)
-  displacement_t: 4100  # full load, 4,100 long tons = 4166 t (Jane's Fighting Ships; Wikipedia "Oliver Hazard Perry-
-                        #   class frigate" quotes the same) — entered in tonnes as 4100, a 1.6 % rounding the 2 % check allows
+  displacement_t: 4166  # full load, 4,100 long tons (Jane's Fighting Ships; Wikipedia "Oliver Hazard Perry-class
+                        #   frigate" quotes the same) × 1.01605 t per long ton = 4166 t
   cb: 0.53              # block coefficient: DERIVED, Δ/(ρ L B T) = 4166e3/(1025·124.4·13.7·4.5) = 0.530, not published
   cm: 0.78              # midship coefficient: ASSUMED, typical of frigates (0.75–0.82; Schneekluth & Bertram 1998,
                         #   Ship Design for Efficiency and Economy, ch. 2)
@@ -32,7 +32,9 @@ hull:
                         #   of critical, added to the BEM's wave-radiation part (≈ 0.001 here). ASSUMED, not computed for
                         #   this hull: of the order reported for frigates with bilge keels at 10–20° roll amplitudes
                         #   (Himeno 1981, "Prediction of ship roll damping — state of the art", Univ. Michigan NA report
-                        #   239, reviews Ikeda's components). With 0.05 the roll SSA in SS6 doubles (metrics)
+                        #   239, reviews Ikeda's components). With 0.05 the deck roll SSA in SS6 (10 kn, 60°) is
+                        #   27.8° against 18.8° (× 1.48), operability 10.4 % against 13.2 % (README, ship
+                        #   hydrodynamics: the command, on a 91-point ω grid, which ζ 0.05 needs)
 station_keeping:        # speed control and autopilot as soft springs on surge, sway, yaw (pipeline/ship/response.py):
   period_s: 30.0        #   ASSUMED natural period (s): typical of a frigate's heading autopilot loop; responses at
   damping_ratio: 1.0    #   encounter periods well below it are the free hull's; critically damped (ASSUMED)
@@ -42,15 +44,18 @@ mesh:
   panels_lid: 4         # lid panels across the half beam (irregular-frequency removal)
   displacement_tol: 0.02  # |ρ∇_mesh / displacement − 1| allowed (issue 28: within 2 %)
 bem:
-  omega_rad_s: [0.2, 2.0, 46]   # [min, max, count]: wave frequencies of the BEM (rad/s), every 0.04; the hydro stage
-                                #   refuses a grid coarser than the roll resonance's half-power half-width ζω_φ
+  omega_rad_s: [0.2, 2.0, 46]   # [min, max, count]: wave frequencies of the BEM (rad/s), every 0.04; min > 0
+                                #   (capytaine's diffraction at ω = 0 is NaN); the hydro stage refuses a grid coarser
+                                #   than the roll resonance's half-power half-width ζω_φ
   heading_deg: [0.0, 180.0, 13] # [min, max, count]: wave headings, every 15° (deg; 0 following, 180 head)
   long_wave_omega_rad_s: 0.03   # the ω → 0 check of the RAOs (heave → 1, pitch/roll → wave slope)
-  long_wave_heading_deg: 45.0   #   at this heading (both slopes non-zero)
+  long_wave_heading_deg: 45.0   #   at this heading (both slopes non-zero: not a multiple of 90; past 180 the model's
+                                #   mirror of 360 − μ is checked)
   n_jobs: 2                     # capytaine processes (the machine's 2 cores)
   mesh_convergence: false       # true: also solve a 2× finer mesh (4× the panels; ~10× the time) and report
                                 #   hydro.mesh_convergence.rao_peak_rel_change_max (the slow test runs it)
-speed_mps: 5.14                 # ship speed of rao.parquet and the figures (10 kn, as perry_ss6.yaml)
+speed_mps: 5.14                 # ship speed of rao.parquet, the figures and the closed_form.* metrics, both models
+                                #   (10 kn, as perry_ss6.yaml; the closed_form preset's own speed is not used here)
 validation:                     # Hulme (1982) floating hemisphere, data/paper/hulme1982_heave.csv
   hemisphere_resolution: [20, 40]   # capytaine mesh_sphere (meridian, parallel) panels before clipping at z = 0
   ka_max: 3.0                   # compared over ka ≤ this: the hull's grid reaches ka = ω²(B/2)/g = 2.8
@@ -60,7 +65,8 @@ deck:
                                 #   drawings — the flight deck spans the aft ~25 m of the main deck (4.6 m freeboard,
                                 #   depth_m − draft_m); its spot ~50 m aft of amidships (issue 28: "~50 m aft")
   rms_record_s: 7200.0          # the spectral-vs-time RMS check: a 2 h unfaded record of the trajectory's components
-  rms_dt_s: 0.1                 #   sampled every 0.1 s (metric trajectory.spectral_vs_time_rms_rel_err_max)
+  rms_dt_s: 0.1                 #   sampled every 0.1 s (metric trajectory.spectral_vs_time_rms_rel_err_max); at least
+                                #   1000 samples in the record
 operability:                    # helicopter operations (pipeline/ship/deck.py)
   limits:                       # significant single amplitudes (SSA = 2σ) at the landing spot
     roll_deg: 5.0               # issue 28 / NATO STANAG 4154 helicopter-operation criteria as the issue quotes them

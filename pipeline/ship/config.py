@@ -14,6 +14,8 @@ from pipeline.errors import require
 from pipeline.motion.config import TrajectoryConfig
 
 GROUP = "ship"
+RMS_SAMPLES_MIN = 1000
+"""deck.rms_record_s / deck.rms_dt_s at least: the spectral-vs-time check's record (1/√(2n) ≈ 2 % at 1000)."""
 NESTED = {"closed_form": "trajectory"}
 """closed_form holds a ``trajectory`` group config: its errors name ``ship.closed_form.<key>``."""
 
@@ -120,17 +122,21 @@ class ShipConfig:
 Schema = ShipConfig
 
 
-def _grid(cfg: dict, key: str, lo: float, hi: float) -> None:
+def _grid(cfg: dict, key: str, lo: float, hi: float, why: str = "") -> None:
+    """[min, max, count] with lo <= min < max <= hi; ``why`` (non-empty): lo < min, for that reason."""
     spec = walk(cfg, key)
+    low = "<" if why else "<="
     require(isinstance(spec, list) and len(spec) == 3
             and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in spec)
-            and float(spec[2]).is_integer() and spec[2] >= 2 and lo <= spec[0] < spec[1] <= hi,
-            f"{GROUP}.{key}", f"must be [min, max, count] with {lo} <= min < max <= {hi} and an integer count >= 2, "
-            f"got {spec!r}")
+            and float(spec[2]).is_integer() and spec[2] >= 2 and (lo < spec[0] if why else lo <= spec[0])
+            and spec[0] < spec[1] <= hi,
+            f"{GROUP}.{key}", f"must be [min, max, count] with {lo} {low} min < max <= {hi} and an integer count >= 2"
+            f"{why}, got {spec!r}")
 
 
 def _check(c: dict) -> None:
-    """Positive dimensions and coefficients in (0, 1), grids of the right form, headings in [0, 360), the deck
+    """Positive dimensions and coefficients in (0, 1), grids of the right form, headings in [0, 360) (the long-wave
+    check's off the axes), a BEM grid from ω > 0, an RMS record of enough samples, the deck
     point inside the hull's bounding box (``closed_form`` checked itself, as a trajectory config)."""
     require(c["closed_form"]["kind"] == "ship", f"{GROUP}.closed_form.kind",
             f"must be 'ship' (the closed-form model compared with), got {c['closed_form']['kind']!r}")
@@ -140,6 +146,11 @@ def _check(c: dict) -> None:
                     "mesh.displacement_tol", "deck.rms_record_s", "deck.rms_dt_s", "bem.long_wave_omega_rad_s",
                     "validation.ka_max")
     errors.non_negative(c, GROUP, "speed_mps", "hull.roll_damping_ratio")
+    d = c["deck"]
+    require(d["rms_record_s"] / d["rms_dt_s"] >= RMS_SAMPLES_MIN, f"{GROUP}.deck.rms_dt_s",
+            f"{d['rms_dt_s']!r} s leaves {d['rms_record_s'] / d['rms_dt_s']:.6g} samples in deck.rms_record_s "
+            f"{d['rms_record_s']!r} s, fewer than {RMS_SAMPLES_MIN}: the record's RMS is compared with the spectral σ "
+            "to a few per cent, which fewer samples cannot resolve (their own sampling error is ≳ 1/√(2n))")
     for key in ("cb", "cm"):
         errors.in_range(c, GROUP, f"hull.{key}", 0.0, 1.0)
     for key in ("panels_length", "panels_girth", "panels_lid"):
@@ -157,9 +168,13 @@ def _check(c: dict) -> None:
             f"{GROUP}.validation.hemisphere_resolution", f"must be [meridian, parallel] integers >= 4, got {res!r}")
     require(isinstance(c["name"], str) and isinstance(c["deck"]["name"], str), f"{GROUP}.name",
             "ship and deck names must be strings")
-    _grid(c, "bem.omega_rad_s", 0.0, float("inf"))
+    _grid(c, "bem.omega_rad_s", 0.0, float("inf"), " (capytaine's diffraction at ω = 0 is NaN)")
     _grid(c, "bem.heading_deg", 0.0, 180.0)
     errors.in_range(c, GROUP, "bem.long_wave_heading_deg", 0.0, 360.0, hi_open=True)
+    lw = c["bem"]["long_wave_heading_deg"]
+    require(lw % 90.0 != 0.0, f"{GROUP}.bem.long_wave_heading_deg",
+            f"must not be a multiple of 90 deg (the long-wave pitch limit i k cos μ or roll limit −i k sin μ is 0 "
+            f"there, so its relative error is undefined), got {lw!r}")
     _grid(c, "operability.heading_deg", 0.0, 360.0)
     require(c["operability"]["heading_deg"][1] < 360.0, f"{GROUP}.operability.heading_deg",
             f"headings must lie in [0, 360), got max {c['operability']['heading_deg'][1]}")

@@ -8,9 +8,11 @@ half-width ζ_φ ω_φ (otherwise the RAO table misses the peak and interpolatin
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
+import pandas as pd
 
 from pipeline.errors import ConfigError
 from pipeline.motion.names import DOFS
@@ -29,11 +31,14 @@ class Hydro:
     model: ShipModel
 
 
-def grid(spec: list[float], key: str) -> np.ndarray:
-    """linspace of a [min, max, count] config list; ConfigError naming ``key`` if it is not one."""
+def grid(spec: list[float], key: str, positive: bool = False) -> np.ndarray:
+    """linspace of a [min, max, count] config list; ConfigError naming ``key`` if it is not one (``positive``:
+    min > 0, as the frequencies need: capytaine's diffraction at ω = 0 is NaN)."""
+    low = "<" if positive else "<="
     if not (isinstance(spec, list) and len(spec) == 3 and float(spec[2]).is_integer() and spec[2] >= 2
-            and 0 <= spec[0] < spec[1]):
-        raise ConfigError(f"{key}: must be [min, max, count] with 0 <= min < max and an integer count >= 2, got {spec}")
+            and (0 < spec[0] if positive else 0 <= spec[0]) and spec[0] < spec[1]):
+        raise ConfigError(f"{key}: must be [min, max, count] with 0 {low} min < max and an integer count >= 2, "
+                          f"got {spec}")
     return np.linspace(float(spec[0]), float(spec[1]), int(spec[2]))
 
 
@@ -41,7 +46,7 @@ def analyse(ship: dict[str, Any], resolution: float = 1.0) -> Hydro:
     """Build the vessel, solve the BEM over the config's ω × μ grid and assemble the ship model."""
     vessel = build(ship, resolution)
     b = ship["bem"]
-    omega = grid(b["omega_rad_s"], "ship.bem.omega_rad_s")
+    omega = grid(b["omega_rad_s"], "ship.bem.omega_rad_s", positive=True)
     heading = grid(b["heading_deg"], "ship.bem.heading_deg")
     if not (heading[0] == 0.0 and heading[-1] == 180.0):
         raise ConfigError(f"ship.bem.heading_deg: must span [0, 180] deg (the other half follows by symmetry), "
@@ -75,17 +80,31 @@ def check_roll_resolved(model: ShipModel, key: str = "ship.bem.omega_rad_s") -> 
 
 
 def long_wave(vessel: Vessel, ship: dict[str, Any]) -> dict[str, float]:
-    """|H/H_∞ − 1| of heave, pitch and roll at ``long_wave_omega`` and ``long_wave_heading`` (zero speed), with
-    H_∞ = 1, i k cos μ, −i k sin μ; one extra BEM solve of one frequency and heading. The hull floats free here
-    (no station-keeping springs, whose period is of the order of the long wave's)."""
+    """|H/H_∞ − 1| of heave, pitch and roll at ``long_wave_omega`` and ``long_wave_heading`` μ (zero speed), with
+    H_∞ = 1, i k cos μ, −i k sin μ; one extra BEM solve of one frequency and heading. The model's heading grid spans
+    [0, 180°] and mirrors the headings past 180° (response.py), so for μ in (180°, 360°) the solve is at 360° − μ
+    and the model's mirrored response is compared with the limits at μ (the config refuses multiples of 90°, where
+    a limit is 0). The hull floats free here (no station-keeping springs, whose period is of the order of the long
+    wave's)."""
     b = ship["bem"]
     w, mu = float(b["long_wave_omega_rad_s"]), float(np.deg2rad(b["long_wave_heading_deg"]))
-    ds = bem.solve(vessel.body, np.array([w, 1.01 * w]), np.array([0.0, mu]), vessel.rho, vessel.g,
+    solved = mu if mu <= np.pi else 2.0 * np.pi - mu
+    ds = bem.solve(vessel.body, np.array([w, 1.01 * w]), np.array([0.0, solved]), vessel.rho, vessel.g,
                    int(b["n_jobs"]))
     h = _model(vessel, bem.coefficients(ds), ship, free=True).rao(np.array([w]), np.array([mu]))[0]
     k = w**2 / vessel.g
     limit = {"heave": 1.0, "pitch": 1j * k * np.cos(mu), "roll": -1j * k * np.sin(mu)}
     return {d: float(abs(h[DOFS.index(d)] / v - 1.0)) for d, v in limit.items()}
+
+
+def hemisphere_reference(path: Path, ka_max: float, key: str = "ship.validation.ka_max") -> pd.DataFrame:
+    """The rows ka <= ``ka_max`` of the Hulme (1982) hemisphere table at ``path`` (ka, added_mass, damping);
+    ConfigError naming ``key`` if none is (checked before the BEM, which would otherwise run for nothing)."""
+    table = pd.read_csv(path, comment="#")
+    if not (table["ka"] <= ka_max).any():
+        raise ConfigError(f"{key}: {ka_max!r} is below the first tabulated ka {table['ka'].min():g} of "
+                          f"{path.name}: no point to compare the hemisphere at")
+    return table[table["ka"] <= ka_max]
 
 
 def natural_periods(model: ShipModel) -> dict[str, float]:

@@ -480,8 +480,11 @@ SHIP = Meaning(
         "station_keeping": "any", "station_keeping.period_s": "num >0", "station_keeping.damping_ratio": "num >0",
         "mesh": "any", "mesh.panels_length": "int >=2", "mesh.panels_girth": "int >=2", "mesh.panels_lid": "int >=2",
         "mesh.displacement_tol": "num >0",
-        "bem": "any", "bem.omega_rad_s": "list3 >=0", "bem.heading_deg": "list3 >=0",
-        "bem.long_wave_omega_rad_s": "num >0", "bem.long_wave_heading_deg": "num >=0 <360", "bem.n_jobs": "int >=1",
+        # ω > 0: capytaine's diffraction at ω = 0 is NaN; the long-wave heading off the axes, where the pitch
+        # (i k cos μ) or roll (−i k sin μ) limit is 0 and its relative error undefined
+        "bem": "any", "bem.omega_rad_s": "list3 >0", "bem.heading_deg": "list3 >=0",
+        "bem.long_wave_omega_rad_s": "num >0", "bem.long_wave_heading_deg": "num >0 <360 !=90 !=180 !=270",
+        "bem.n_jobs": "int >=1",
         "bem.mesh_convergence": "bool",
         "validation": "any", "validation.hemisphere_resolution": "pair int >=4", "validation.ka_max": "num >0",
         "deck": "any", "deck.name": "str", "deck.point_m": "list3", "deck.rms_record_s": "num >0",
@@ -494,6 +497,9 @@ SHIP = Meaning(
                      ("deck.point_m",)),
              Coupled(("bem.omega_rad_s",), ("bem.omega_rad_s",)), Coupled(("bem.heading_deg",), ("bem.heading_deg",)),
              Coupled(("operability.heading_deg",), ("operability.heading_deg",))],
+    # the spectral-vs-time RMS check needs a record of at least 1000 samples (its own sampling error ≳ 1/√(2n))
+    cross=[Cross(("deck.rms_dt_s", "deck.rms_record_s"),
+                 lambda g: g["deck"]["rms_record_s"] / g["deck"]["rms_dt_s"] >= 1000)],
     delegated={"closed_form": "trajectory"})
 
 MEANINGS: dict[str, Meaning] = {"bound": BOUND, "calibration": CALIBRATION, "camera": CAMERA, "controller": CONTROLLER,
