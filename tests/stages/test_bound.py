@@ -64,8 +64,12 @@ def test_negative_padding_is_one_error_line(tmp_path):
 def test_unreadable_yardstick_is_one_error_line(run, tmp_path):
     bad = tmp_path / "paper.csv"
     bad.write_text("item,source,paper,unit,metric,tolerance,note,match\n")
-    line = cli_error(*SHORT, "rig.tension.min=4", f"bound.yardstick_file={bad}", cache_dir=_cache(run))
-    assert line.startswith("bound.yardstick_file") and "rmse" in line
+    # the plant's yardstick set alike (a bound on another yardstick than the control cases' is refused before, by
+    # plant_config.check_bound): the file is refused as unreadable, under whichever of the two keys reads it first
+    line = cli_error(*SHORT, "rig.tension.min=4", f"bound.yardstick_file={bad}", f"plant.yardstick_file={bad}",
+                     cache_dir=_cache(run))
+    assert line.split(":")[0] in ("bound.yardstick_file", "plant.yardstick_file") and "rmse" in line
+    assert f"{bad}: no single Table 4.2" in line
 
 
 def test_unconverged_or_oversized_is_said_not_hidden(run, tmp_path):
